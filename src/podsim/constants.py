@@ -1,0 +1,21 @@
+"""Physical constants in SI units.
+
+Taken from :mod:`scipy.constants` where it has them (CODATA values); air properties are the
+standard-atmosphere values used throughout MODEL.md.
+"""
+
+from scipy import constants as _sc
+
+#: Standard gravity [m/s^2] (CGPM 1901, exact).
+G0: float = _sc.g
+#: Vacuum permeability [H/m] (CODATA).
+MU0: float = _sc.mu_0
+#: Specific gas constant of dry air [J/(kg K)] (MODEL.md §3a).
+R_AIR: float = 287.05
+#: Ratio of specific heats of air [-].
+GAMMA_AIR: float = 1.4
+#: Sutherland's law for air: reference viscosity [Pa s] at T_REF, T_REF [K], constant S [K]
+#: (White, *Viscous Fluid Flow*, 3rd ed., Table 1-2).
+SUTHERLAND_MU_REF: float = 1.716e-5
+SUTHERLAND_T_REF: float = 273.15
+SUTHERLAND_S: float = 110.4
