@@ -22,6 +22,7 @@ lint: $(BIN)/.installed
 
 test: lint
 	$(BIN)/python -m pytest
+	$(BIN)/python benchmarks/run.py --quick > /dev/null
 
 bench: $(BIN)/.installed
 	$(BIN)/python benchmarks/run.py

@@ -1,0 +1,243 @@
+"""The ``podsim`` command line: parses, calls the public API, prints. No physics here."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from collections.abc import Callable
+from functools import wraps
+from pathlib import Path
+from typing import Annotated, Any, TypeVar
+
+import numpy as np
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from podsim.errors import DesignError, PodsimError, SolverError
+
+app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
+                  no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
+design_app = typer.Typer(help="Design files: show, validate, size.", no_args_is_help=True)
+app.add_typer(design_app, name="design")
+
+# Wide tables when piped (rich would fold them to 80 columns).
+out = Console(width=None if sys.stdout.isatty() else 140)
+err = Console(stderr=True)
+DEFAULT_DESIGN = "industrial-pod"
+F = TypeVar("F", bound=Callable[..., Any])
+
+DesignArg = Annotated[str, typer.Argument(help="Preset name or TOML file (design or intent).")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable output.")]
+
+
+def _friendly(func: F) -> F:
+    """Turn podsim's own errors into a message and an exit code (2 input, 3 solver)."""
+
+    @wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return func(*args, **kwargs)
+        except DesignError as exc:
+            err.print(f"[bold red]error:[/] {exc}", markup=True, highlight=False)
+            raise typer.Exit(2) from None
+        except SolverError as exc:
+            err.print(f"[bold red]solver error:[/] {exc}", markup=True, highlight=False)
+            raise typer.Exit(3) from None
+        except PodsimError as exc:
+            err.print(f"[bold red]error:[/] {exc}", markup=True, highlight=False)
+            raise typer.Exit(2) from None
+
+    return wrapper  # type: ignore[return-value]
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist())
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, float | np.floating):
+        f = float(value)
+        return f if math.isfinite(f) else None
+    return value
+
+
+def print_json(data: Any) -> None:
+    sys.stdout.write(json.dumps(_jsonable(data), indent=2) + "\n")
+
+
+def _fmt(value: Any) -> str:
+    if isinstance(value, bool) or value is None:
+        return str(value)
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+def load_explicit(name: str) -> tuple[Any, Any]:
+    """(explicit design, intent or None): an intent is sized on the fly."""
+    from podsim.design import Intent, load
+    from podsim.sizing import size
+
+    obj = load(name)
+    if isinstance(obj, Intent):
+        return size(obj), obj
+    return obj, None
+
+
+@design_app.command("list")
+def design_list() -> None:
+    """List the built-in presets."""
+    from podsim.design import preset_names
+
+    for name in preset_names():
+        out.print(name)
+
+
+@design_app.command("show")
+@_friendly
+def design_show(design: DesignArg, as_json: JsonOpt = False) -> None:
+    """Show a preset or file with every value in SI units and its source note."""
+    from podsim.design import design_hash, dumps, load, to_dict
+
+    obj = load(design)
+    if as_json:
+        print_json({"sha256": design_hash(obj), **to_dict(obj)})
+        return
+    out.print(dumps(obj), markup=False, highlight=False)
+    if obj.notes:
+        table = Table(title="Sources and reasons", show_lines=False)
+        table.add_column("field")
+        table.add_column("note")
+        for key, note in obj.notes.items():
+            table.add_row(key, note)
+        out.print(table)
+
+
+@design_app.command("validate")
+@_friendly
+def design_validate(design: DesignArg) -> None:
+    """Validate a design or intent file; exit code 2 names every broken rule."""
+    from podsim.design import design_hash, load
+
+    obj = load(design)
+    out.print(f"valid {obj.kind} '{obj.name}' (sha256 {design_hash(obj)[:16]}...)",
+              highlight=False)
+
+
+@design_app.command("size")
+@_friendly
+def design_size(
+    intent: DesignArg,
+    output: Annotated[Path, typer.Option("-o", "--output", help="Explicit design to write.")],
+) -> None:
+    """Size a design intent into an explicit design file."""
+    from podsim.design import Intent, load, save
+    from podsim.sizing import size
+
+    obj = load(intent)
+    if not isinstance(obj, Intent):
+        raise DesignError([], f"{intent} is already an explicit design, not an intent")
+    design = size(obj)
+    save(design, output)
+    out.print(f"wrote {output}", highlight=False)
+
+
+@app.command("size")
+@_friendly
+def size_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> None:
+    """Preliminary sizing: pressures, air flow, magnet arrays, load shares (MODEL.md §5)."""
+    from podsim.sizing import report
+
+    explicit, intent = load_explicit(design)
+    rep = report(explicit, intent)
+    if as_json:
+        print_json(rep.to_dict())
+        return
+    table = Table(title=f"Sizing of '{explicit.name}'")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    for row in rep.rows:
+        table.add_row(row.label, _fmt(row.value), row.unit)
+    out.print(table)
+    for w in rep.warnings:
+        out.print(f"[yellow]warning:[/] {w}", highlight=False)
+
+
+@app.command("equilibrium")
+@_friendly
+def equilibrium_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> None:
+    """Static equilibrium with the nonlinear force laws, and each element's linearisation."""
+    from podsim.equilibrium import solve
+
+    explicit, _ = load_explicit(design)
+    eq = solve(explicit)
+    data = eq.to_dict()
+    if as_json:
+        print_json(data)
+        return
+    print_equilibrium(data)
+
+
+def print_equilibrium(data: dict[str, Any]) -> None:
+    head = Table(title=f"Static equilibrium of '{data['design']['name']}'")
+    head.add_column("quantity")
+    head.add_column("value", justify="right")
+    head.add_column("unit")
+    rows = [
+        ("mass", data["mass_kg"], "kg"), ("weight", data["weight_N"], "N"),
+        ("heave (from the reference position)", data["heave_m"], "m"),
+        ("pitch (+ nose down)", data["pitch_rad"], "rad"),
+        ("roll (+ right side down)", data["roll_rad"], "rad"),
+        ("force residual / weight", data["residual"]["force_over_weight"], ""),
+        ("cushion force", data["cushion_force_N"], "N"),
+        ("EDS force", data["eds_force_N"], "N"), ("EDS load share", data["eds_load_share"], ""),
+        ("transition speed", data["transition_speed_m_s"], "m/s"),
+        ("air mass flow", data["air_mass_flow_kg_s"], "kg/s"),
+        ("air flow / Alpha 0.2 kg/s budget", data["air_flow_over_budget"], ""),
+    ]
+    for label, value, unit in rows:
+        head.add_row(label, _fmt(value), unit)
+    out.print(head)
+    table = Table(title="Elements (positions from the CG)")
+    for col in ("name", "kind", "x [m]", "y [m]", "gap [mm]", "force [N]", "k [N/m]",
+                "c [N s/m]"):
+        table.add_column(col, justify="left" if col in ("name", "kind") else "right")
+    for e in data["elements"]:
+        table.add_row(e["name"], e["kind"], f"{e['x_m']:.3f}", f"{e['y_m']:.3f}",
+                      f"{e['gap_m'] * 1e3:.4f}", f"{e['force_N']:.1f}",
+                      f"{e['stiffness_N_per_m']:.4g}", f"{e['damping_N_s_per_m']:.4g}")
+    out.print(table)
+    for w in data["warnings"]:
+        out.print(f"[yellow]warning:[/] {w}", highlight=False)
+
+
+@app.command("study")
+@_friendly
+def study_cmd(
+    design: Annotated[str, typer.Option("--design", help="Preset or file.")] = DEFAULT_DESIGN,
+    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("results"),
+) -> None:
+    """The main job on a design: sizing and static equilibrium, written to --out.
+
+    Later stages (modes, maneuvers, report figures) join as they are built.
+    """
+    from podsim.study import run_study
+
+    run_study(design, out_dir, console=out)
+
+
+def main() -> None:
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,228 @@
+"""Cross-field rules of designs and intents, each reported as a :class:`Problem`.
+
+Single-field rules (types, units, signs) are in the schemas; here: references between parts,
+the body outline, overlaps, and whether the pod can levitate at all.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from typing import Any
+
+import numpy as np
+
+from podsim.constants import G0
+from podsim.design.intent import Intent
+from podsim.design.schema import Design, Envelope
+from podsim.errors import Problem
+
+_TOUCH_GAP = 1e-6  # [m] "any gap": lift is evaluated down to a 1 um clearance
+
+
+def check(obj: Design | Intent) -> list[Problem]:
+    if isinstance(obj, Design):
+        problems = _design_refs(obj)
+        if not problems:
+            problems = _design_geometry(obj)
+        if not problems:
+            problems = _notes(obj) + _design_levitation(obj)
+        return problems
+    problems = _intent_geometry(obj) + _notes(obj)
+    if not problems:
+        problems = _intent_levitation(obj)
+    return problems
+
+
+def _duplicates(names: list[str], field: str) -> list[Problem]:
+    counts = Counter(names)
+    return [
+        Problem(f"{field}[{i}].name", n, "names must be unique")
+        for i, n in enumerate(names)
+        if counts[n] > 1
+    ]
+
+
+def _design_refs(d: Design) -> list[Problem]:
+    out = _duplicates([c.name for c in d.cushions], "cushions")
+    out += _duplicates([m.name for m in d.modules], "modules")
+    out += _duplicates([m.name for m in d.magnets], "magnets")
+    modules = {m.name for m in d.modules}
+    for i, c in enumerate(d.cushions):
+        if c.pad not in d.pads:
+            out.append(Problem(f"cushions[{i}].pad", c.pad, f"no such pad (have {sorted(d.pads)})"))
+    for i, m in enumerate(d.magnets):
+        if m.module not in modules:
+            out.append(
+                Problem(f"magnets[{i}].module", m.module,
+                        f"no such module (have {sorted(modules)})")
+            )
+        if m.array not in d.arrays:
+            out.append(
+                Problem(f"magnets[{i}].array", m.array, f"no such array (have {sorted(d.arrays)})")
+            )
+    if d.magnets and d.track is None:
+        out.append(Problem("track", None, "required when the design has magnets"))
+    used = {m.module for m in d.magnets}
+    for i, m in enumerate(d.modules):
+        if m.name not in used:
+            out.append(Problem(f"modules[{i}].name", m.name, "module carries no magnet array"))
+    return out
+
+
+def _inside(env: Envelope, x: float, y: float, half_x: float, half_y: float) -> bool:
+    eps = 1e-12 * (env.length + env.width)
+    return abs(x) + half_x <= env.length / 2 + eps and abs(y) + half_y <= env.width / 2 + eps
+
+
+def _cg_problems(env: Envelope, x: float, y: float, z: float, field: str) -> list[Problem]:
+    out = []
+    if not _inside(env, x, y, 0.0, 0.0):
+        out.append(Problem(field, [x, y], "centre of gravity must lie within the body outline"))
+    if not 0.0 < z < env.height:
+        out.append(Problem(field, z, f"CG height must lie within 0 and the envelope height "
+                                     f"{env.height} m"))
+    return out
+
+
+def _circles(
+    env: Envelope, xs: list[float], ys: list[float], radii: list[float], field: str
+) -> list[Problem]:
+    out = []
+    for i, (x, y, r) in enumerate(zip(xs, ys, radii, strict=True)):
+        if not _inside(env, x, y, r, r):
+            out.append(
+                Problem(
+                    f"{field}[{i}]",
+                    {"x": x, "y": y, "radius": r},
+                    f"cushion extends beyond the body outline ({env.length} m x {env.width} m)",
+                )
+            )
+    for i in range(len(xs)):
+        for j in range(i + 1, len(xs)):
+            dist = math.hypot(xs[i] - xs[j], ys[i] - ys[j])
+            if dist < radii[i] + radii[j] - 1e-12:
+                out.append(
+                    Problem(
+                        f"{field}[{j}]",
+                        {"x": xs[j], "y": ys[j]},
+                        f"overlaps {field}[{i}] (centres {dist:.4g} m apart, radii sum "
+                        f"{radii[i] + radii[j]:.4g} m)",
+                    )
+                )
+    return out
+
+
+def _design_geometry(d: Design) -> list[Problem]:
+    env = d.body.envelope
+    out = _cg_problems(env, d.body.cg.x, d.body.cg.y, d.body.cg.z, "body.cg")
+    radii = [d.pads[c.pad].footprint_radius for c in d.cushions]
+    out += _circles(env, [c.x for c in d.cushions], [c.y for c in d.cushions], radii, "cushions")
+    modules = {m.name: m for m in d.modules}
+    for i, m in enumerate(d.magnets):
+        x = modules[m.module].x
+        half_w = d.arrays[m.array].width / 2
+        if not _inside(env, x, m.y, m.length / 2, half_w):
+            out.append(
+                Problem(f"magnets[{i}]", {"x": x, "y": m.y, "length": m.length},
+                        "magnet array extends beyond the body outline")
+            )
+    for i, m in enumerate(d.modules):
+        if not 0.0 <= m.z <= env.height:
+            out.append(Problem(f"modules[{i}].z", m.z, "link attachment must lie within the "
+                                                       "envelope height"))
+    return out
+
+
+def _intent_geometry(it: Intent) -> list[Problem]:
+    env = it.vehicle.envelope
+    out = _cg_problems(env, it.vehicle.cg_x, it.vehicle.cg_y, it.vehicle.cg_z, "vehicle.cg_x")
+    lay = it.cushions
+    r = lay.pad.footprint_radius
+    per_row = lay.count // lay.rows
+    if per_row > 1 and lay.pitch < 2 * r:
+        out.append(Problem("cushions.pitch", lay.pitch,
+                           f"must be at least the cushion diameter {2 * r} m (cushions overlap)"))
+    if lay.rows > 1 and lay.row_spacing < 2 * r:
+        out.append(Problem("cushions.row_spacing", lay.row_spacing,
+                           f"must be at least the cushion diameter {2 * r} m (cushions overlap)"))
+    half_x = (per_row - 1) * lay.pitch / 2 + r
+    half_y = (lay.rows - 1) * lay.row_spacing / 2 + r
+    if half_x > env.length / 2:
+        out.append(Problem("cushions.pitch", lay.pitch,
+                           f"the cushion grid ({2 * half_x:.4g} m long) exceeds the body length "
+                           f"{env.length} m"))
+    if half_y > env.width / 2:
+        out.append(Problem("cushions.row_spacing", lay.row_spacing,
+                           f"the cushion grid ({2 * half_y:.4g} m wide) exceeds the body width "
+                           f"{env.width} m"))
+    mag = it.magnets
+    for field, x in (("magnets.front_x", mag.front_x), ("magnets.rear_x", mag.rear_x)):
+        if not _inside(env, x, mag.lateral_y, 0.0, mag.array.width / 2):
+            out.append(Problem(field, x, "magnet module lies outside the body outline"))
+    return out
+
+
+def _notes(obj: Design | Intent) -> list[Problem]:
+    from podsim.design.io import to_dict
+
+    data = to_dict(obj)
+    out = []
+    for key in obj.notes:
+        if not _has_path(data, key):
+            out.append(Problem(f"notes.{key}", obj.notes[key], "note refers to no field"))
+    return out
+
+
+def _has_path(data: Any, path: str) -> bool:
+    node = data
+    for token in path.replace("]", "").split("."):
+        head, *indices = token.split("[")
+        parts: list[Any] = ([head] if head else []) + [int(i) for i in indices if i.isdigit()]
+        for part in parts:
+            if isinstance(part, int):
+                if not isinstance(node, list) or part >= len(node):
+                    return False
+            elif not isinstance(node, dict) or part not in node:
+                return False
+            node = node[part]
+    return True
+
+
+def _design_levitation(d: Design) -> list[Problem]:
+    """The largest lift the cushions and arrays can give at any gap must exceed the weight."""
+    from podsim.design.build import ambient, circuit, halbach, pad_model
+    from podsim.forces import inductrack
+
+    with np.errstate(all="ignore"):
+        amb = ambient(d.tube)
+        lift = 0.0
+        for c in d.cushions:
+            pad = d.pads[c.pad]
+            lift += float(pad_model(pad, d.tube).max_lift(pad.supply_pressure, amb))
+        if d.track is not None:
+            for m in d.magnets:
+                spec = d.arrays[m.array]
+                lift += float(inductrack.lift(halbach(spec), circuit(d.track, spec), m.length,
+                                              _TOUCH_GAP, d.operating.speed))
+    weight = d.total_mass * G0
+    if not math.isfinite(lift) or lift <= weight:
+        return [Problem("pads", {k: p.supply_pressure for k, p in d.pads.items()},
+                        f"the design cannot levitate at any gap: the largest lift of all cushions "
+                        f"and arrays is {lift:.6g} N, the weight {weight:.6g} N")]
+    return []
+
+
+def _intent_levitation(it: Intent) -> list[Problem]:
+    from podsim.design.build import ambient, pad_model
+
+    lay = it.cushions
+    with np.errstate(all="ignore"):
+        per = float(pad_model(lay.pad, it.tube).max_lift(lay.max_supply_pressure,
+                                                         ambient(it.tube)))
+    need = it.vehicle.mass * G0 * (1.0 - it.magnets.eds_share)
+    if not math.isfinite(per) or per * lay.count <= need:
+        return [Problem("cushions.max_supply_pressure", lay.max_supply_pressure,
+                        f"the cushions cannot carry their share at any gap: {lay.count} x "
+                        f"{per:.6g} N < {need:.6g} N")]
+    return []

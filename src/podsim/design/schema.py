@@ -1,0 +1,314 @@
+"""The explicit design: every dimension of one pod (MODEL.md §2).
+
+Frame of every position in a design file (the *design frame*): x forward, y left, z up
+(ISO 8855), origin at the centre of the body outline in top view, on the plane of the cushion
+faces (z = 0). Analyses move the origin to the computed centre of gravity themselves.
+
+All values are SI floats once loaded; in a file each may be an SI number or a unit string.
+Cross-field rules (references, outline, overlaps, levitation) live in :mod:`podsim.design.checks`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from annotated_types import Ge, Le
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from podsim.design.quantities import (
+    Coefficient,
+    Fraction,
+    Length,
+    NonNegDamping,
+    NonNegInductance,
+    NonNegLength,
+    NonNegNumber,
+    NonNegStiffness,
+    PosArea,
+    PosDensity,
+    PosFluxDensity,
+    PosInductance,
+    PosInertia,
+    PosLength,
+    PosMass,
+    PosPressure,
+    PosResistance,
+    PosResistivity,
+    PosStiffness,
+    PosTemperature,
+    Speed,
+)
+
+Name = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
+
+
+class Strict(BaseModel):
+    """Frozen, no unknown keys, no NaN/inf."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+class Vec3(Strict):
+    x: Length
+    y: Length
+    z: Length
+
+
+class Envelope(Strict):
+    """Body outline: a box ``length`` x ``width`` x ``height`` centred on the design origin."""
+
+    length: PosLength
+    width: PosLength
+    height: PosLength
+
+
+class Inertia(Strict):
+    """Principal moments of inertia about the CG [kg m^2] (products of inertia neglected)."""
+
+    xx: PosInertia
+    yy: PosInertia
+    zz: PosInertia
+
+
+class Body(Strict):
+    """The rigid body without the magnet modules."""
+
+    mass: PosMass
+    cg: Vec3
+    envelope: Envelope
+    #: About the body's own CG; absent -> uniform solid box of the envelope (documented choice).
+    inertia: Inertia | None = None
+
+
+class Tube(Strict):
+    diameter: PosLength
+    pressure: PosPressure
+    temperature: PosTemperature
+
+
+class Operating(Strict):
+    speed: Speed
+
+
+class PlenumGeometry(Strict):
+    """The paper's cushion: inlet channel -> body -> lateral slot -> cavity -> edge leak."""
+
+    type: Literal["plenum"]
+    body_radius: PosLength
+    plate_radius: PosLength
+    lateral_gap: PosLength
+    inlet_diameter: PosLength
+    inlet_discharge: Coefficient
+    lateral_discharge: Coefficient
+    edge_discharge: Coefficient
+    body_depth: PosLength
+    cavity_depth: NonNegLength
+    #: Overrides the model's damping estimate [N s/m] when given.
+    damping: NonNegDamping | None = None
+
+    @model_validator(mode="after")
+    def _plate_inside_body(self) -> PlenumGeometry:
+        if self.plate_radius > self.body_radius:
+            raise ValueError(
+                f"plate_radius ({self.plate_radius} m) must not exceed body_radius "
+                f"({self.body_radius} m)"
+            )
+        return self
+
+    @property
+    def footprint_radius(self) -> float:
+        return self.body_radius
+
+
+class ThinFilmGeometry(Strict):
+    """Aerostatic thin-film pad: restrictor -> recess -> radial film (Hyperloop Alpha skis)."""
+
+    type: Literal["thin-film"]
+    radius: PosLength
+    recess_radius: PosLength
+    restrictor: Literal["orifice", "inherent", "capillary", "none"]
+    restrictor_diameter: NonNegLength
+    restrictor_length: NonNegLength
+    discharge: Coefficient
+    slip: bool
+    damping: NonNegDamping | None = None
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ThinFilmGeometry:
+        if self.recess_radius >= self.radius:
+            raise ValueError(
+                f"recess_radius ({self.recess_radius} m) must be smaller than radius "
+                f"({self.radius} m)"
+            )
+        if self.restrictor != "none" and self.restrictor_diameter <= 0:
+            raise ValueError(
+                f"restrictor_diameter must be > 0 m for a {self.restrictor} restrictor"
+            )
+        if self.restrictor == "capillary" and self.restrictor_length <= 0:
+            raise ValueError("restrictor_length must be > 0 m for a capillary restrictor")
+        return self
+
+    @property
+    def footprint_radius(self) -> float:
+        return self.radius
+
+
+class MapGeometry(Strict):
+    """A fitted lift map F(p_s, h) from tabulated points (MODEL.md §3b)."""
+
+    type: Literal["map"]
+    radius: PosLength
+    #: Rows of [supply pressure Pa (absolute), gap m, lift N].
+    points: list[Annotated[list[float], Field(min_length=3, max_length=3)]] = Field(min_length=6)
+    degree: Annotated[int, Ge(1), Le(4)]
+    #: A map carries no volume information, so its damping must be stated [N s/m].
+    damping: NonNegDamping
+
+    @property
+    def footprint_radius(self) -> float:
+        return self.radius
+
+
+class PlenumPad(PlenumGeometry):
+    supply_pressure: PosPressure
+
+
+class ThinFilmPad(ThinFilmGeometry):
+    supply_pressure: PosPressure
+
+
+class MapPad(MapGeometry):
+    supply_pressure: PosPressure
+
+
+PadGeometry = Annotated[
+    PlenumGeometry | ThinFilmGeometry | MapGeometry, Field(discriminator="type")
+]
+Pad = Annotated[PlenumPad | ThinFilmPad | MapPad, Field(discriminator="type")]
+
+
+class Cushion(Strict):
+    """One cushion: which pad type, where (design frame), reference gap at zero displacement."""
+
+    name: Name
+    pad: Name
+    x: Length
+    y: Length
+    gap: PosLength
+
+
+class Track(Strict):
+    """Inductrack ladder: geometry (R, L computed) or the circuit's R and L given directly."""
+
+    pitch: PosLength
+    conductor_area: PosArea | None = None
+    resistivity: PosResistivity | None = None
+    added_inductance: NonNegInductance = 0.0
+    inductance_convention: Literal["width", "perimeter"] = "width"
+    resistance: PosResistance | None = None
+    inductance: PosInductance | None = None
+
+    @model_validator(mode="after")
+    def _one_way(self) -> Track:
+        geometric = self.conductor_area is not None or self.resistivity is not None
+        direct = self.resistance is not None or self.inductance is not None
+        if geometric == direct:
+            raise ValueError(
+                "give either conductor_area and resistivity (R, L from geometry) "
+                "or resistance and inductance (measured circuit), not both or neither"
+            )
+        if geometric and (self.conductor_area is None or self.resistivity is None):
+            raise ValueError("conductor_area and resistivity must be given together")
+        if direct and (self.resistance is None or self.inductance is None):
+            raise ValueError("resistance and inductance must be given together")
+        return self
+
+
+class HalbachArraySpec(Strict):
+    remanence: PosFluxDensity
+    thickness: PosLength
+    segments: Annotated[int, Ge(2), Le(64)]
+    wavelength: PosLength
+    width: PosLength
+    density: PosDensity
+    #: Module structure mass as a fraction of the magnet mass [-].
+    structure_factor: NonNegNumber
+
+
+class Links(Strict):
+    """Flexible links between a magnet module and the body (MODEL.md §7)."""
+
+    vertical_stiffness: PosStiffness
+    vertical_damping: NonNegDamping
+    longitudinal_stiffness: PosStiffness
+    longitudinal_damping: NonNegDamping
+
+
+class Module(Strict):
+    """A magnet module (its left/right arrays lumped) on links attached at (x, z)."""
+
+    name: Name
+    mass: PosMass
+    x: Length
+    z: Length
+    links: Links
+
+
+class Magnet(Strict):
+    """One Halbach array of a module, at lateral position y; gap at zero displacement with the
+    link unloaded (sizing sets it so the loaded gap is the nominal one)."""
+
+    name: Name
+    module: Name
+    array: Name
+    y: Length
+    length: PosLength
+    gap: PosLength
+
+
+class Drive(Strict):
+    """Longitudinal drive: force-driven (default) or coupled to the guideway (MODEL.md §7)."""
+
+    mode: Literal["force", "coupled"]
+    front_share: Fraction
+    stiffness: NonNegStiffness | None = None
+    damping: NonNegDamping | None = None
+
+    @model_validator(mode="after")
+    def _coupled_needs_values(self) -> Drive:
+        if self.mode == "coupled" and (self.stiffness is None or self.damping is None):
+            raise ValueError("a coupled drive needs stiffness and damping")
+        return self
+
+
+class Design(Strict):
+    """An explicit pod design. Immutable: use :meth:`replace` for variants."""
+
+    kind: Literal["design"]
+    name: Name
+    description: str = ""
+    #: Source or reason of values, keyed by dotted field path.
+    notes: dict[str, str] = Field(default_factory=dict)
+    body: Body
+    tube: Tube
+    operating: Operating
+    pads: dict[Name, Pad] = Field(min_length=1)
+    cushions: list[Cushion] = Field(min_length=1)
+    track: Track | None = None
+    arrays: dict[Name, HalbachArraySpec] = Field(default_factory=dict)
+    modules: list[Module] = Field(default_factory=list)
+    magnets: list[Magnet] = Field(default_factory=list)
+    drive: Drive
+
+    def replace(self, changes: dict[str, object]) -> Design:
+        """A new, fully re-validated design with dotted-path ``changes`` applied."""
+        from podsim.design.io import replace_fields
+
+        result = replace_fields(self, changes)
+        assert isinstance(result, Design)
+        return result
+
+    @property
+    def total_mass(self) -> float:
+        return self.body.mass + sum(m.mass for m in self.modules)
+

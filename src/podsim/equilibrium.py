@@ -1,0 +1,292 @@
+"""Static equilibrium of the rigid pod with the nonlinear force laws (MODEL.md §6).
+
+Unknowns q = [heave z, pitch theta, roll phi] of the body from its reference position (every
+gap at its design value). Each magnet array hangs on its share of the module's vertical link;
+its static link deflection e solves  F_eds(gap0 + dz + e) - m_a g0 = k_l e  (so the link passes
+F_eds - m_a g0 to the body). Balance of the whole pod about its CG:
+
+    sum_i F_i - m g0 = 0,    -sum_i x_i F_i = 0 (pitch),    sum_i y_i F_i = 0 (roll)
+
+solved by Newton's method with the analytic tangent stiffness K_t = sum_i k_i J_i^T J_i
+(k_i the series stiffness of link and EDS for arrays), step-halving to keep every gap positive.
+Converged when the force residual is below ``tol`` x weight and the moments below ``tol`` x
+weight x body length.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.optimize import brentq
+
+from podsim import __version__
+from podsim.constants import G0
+from podsim.design.io import design_hash
+from podsim.design.schema import Design
+from podsim.elements import Elements, MagnetElement, elements
+from podsim.errors import SolverError
+from podsim.forces import inductrack
+from podsim.forces.cushion import CushionState
+from podsim.forces.inductrack import EDSState
+
+_MIN_GAP = 1e-7  # [m] a gap below this is a touchdown
+
+
+@dataclass(frozen=True)
+class ElementResult:
+    """One element at the equilibrium: position from the CG, gap, force and linearisation."""
+
+    name: str
+    kind: str  # "cushion" | "magnet"
+    x: float
+    y: float
+    gap: float
+    force: float  # vertical, + up [N]
+    stiffness: float  # -dF/dgap of the element itself [N/m]
+    damping: float  # [N s/m]
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "x_m": self.x,
+            "y_m": self.y,
+            "gap_m": self.gap,
+            "force_N": self.force,
+            "stiffness_N_per_m": self.stiffness,
+            "damping_N_s_per_m": self.damping,
+            **self.extra,
+        }
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    design: Design
+    parts: Elements
+    heave: float
+    pitch: float
+    roll: float
+    residual: np.ndarray  # [force N, pitch moment N m, roll moment N m]
+    iterations: int
+    cushions: list[ElementResult]
+    magnets: list[ElementResult]
+    warnings: list[str]
+
+    @property
+    def weight(self) -> float:
+        return self.parts.mass.mass * G0
+
+    @property
+    def elements(self) -> list[ElementResult]:
+        return self.cushions + self.magnets
+
+    def to_dict(self) -> dict[str, Any]:
+        mp = self.parts.mass
+        eds = sum(m.force for m in self.magnets)
+        flow = sum(c.extra["mass_flow_kg_s"] for c in self.cushions)
+        pads: dict[str, Any] = {}
+        for c, el in zip(self.cushions, self.parts.cushions, strict=True):
+            entry = pads.setdefault(el.pad, {"supply_pressure_Pa": el.supply_pressure,
+                                             "pressures_Pa": {}})
+            for key, value in c.extra["pressures_Pa"].items():
+                entry["pressures_Pa"].setdefault(key, []).append(value)
+        for entry in pads.values():
+            entry["pressures_Pa"] = {
+                k: {"min": min(v), "max": max(v), "mean": float(np.mean(v))}
+                for k, v in entry["pressures_Pa"].items()
+            }
+        by_module: dict[str, dict[str, float]] = {}
+        for _m, el in zip(self.magnets, self.parts.magnets, strict=True):
+            mod = by_module.setdefault(el.module, {"array_length_m": el.length, "mass_kg": 0.0})
+            mod["mass_kg"] += el.mass
+        return {
+            "podsim_version": __version__,
+            "design": {"name": self.design.name, "sha256": design_hash(self.design)},
+            "mass_kg": mp.mass,
+            "weight_N": self.weight,
+            "cg_design_frame_m": {"x": mp.cg[0], "y": mp.cg[1], "z": mp.cg[2]},
+            "inertia_kg_m2": {"xx": mp.inertia[0], "yy": mp.inertia[1], "zz": mp.inertia[2]},
+            "speed_m_s": self.parts.speed,
+            "heave_m": self.heave,
+            "pitch_rad": self.pitch,
+            "roll_rad": self.roll,
+            "residual": {
+                "force_N": self.residual[0],
+                "pitch_moment_N_m": self.residual[1],
+                "roll_moment_N_m": self.residual[2],
+                "force_over_weight": abs(self.residual[0]) / self.weight,
+            },
+            "iterations": self.iterations,
+            "pads": pads,
+            "air_mass_flow_kg_s": flow,
+            "air_budget_kg_s": 0.2,
+            "air_flow_over_budget": flow / 0.2,
+            "cushion_force_N": sum(c.force for c in self.cushions),
+            "eds_force_N": eds,
+            "eds_load_share": eds / self.weight,
+            "modules": by_module,
+            "transition_speed_m_s": (
+                self.magnets[0].extra["transition_speed_m_s"] if self.magnets else None
+            ),
+            "elements": [e.to_dict() for e in self.elements],
+            "warnings": list(self.warnings),
+        }
+
+
+def array_static(el: MagnetElement, dz: float, speed: float) -> tuple[float, EDSState]:
+    """Link deflection e [m] (+ = array pushed up towards the body) and the array's EDS state.
+
+    Solves F(gap0 + dz + e) - m g0 - k_l e = 0, whose left side falls monotonically in e.
+    """
+    def lift(gap: float) -> float:
+        return float(inductrack.lift(el.array, el.circuit, el.length, gap, speed))
+
+    def g(e: float) -> float:
+        return lift(el.ref_gap + dz + e) - el.mass * G0 - el.link_stiffness * e
+
+    lo = _MIN_GAP - (el.ref_gap + dz)
+    if g(lo) <= 0:
+        raise SolverError(f"magnet array '{el.name}' touches the track (dz = {dz:.4g} m)")
+    hi = (lift(el.ref_gap + dz + lo) - el.mass * G0) / el.link_stiffness + 1e-9
+    e = float(brentq(g, lo, hi, xtol=1e-15, rtol=1e-14, maxiter=200))
+    gap = el.ref_gap + dz + e
+    return e, inductrack.evaluate(el.array, el.circuit, el.length, gap, speed)
+
+
+def _cushion_gaps(parts: Elements, q: np.ndarray) -> np.ndarray:
+    gaps = np.array([c.ref_gap + parts.row(c.x, c.y) @ q for c in parts.cushions])
+    if np.any(gaps <= _MIN_GAP):
+        i = int(np.argmin(gaps))
+        raise SolverError(f"cushion '{parts.cushions[i].name}' touches the guideway")
+    return gaps
+
+
+def _by_pad(parts: Elements) -> dict[str, list[int]]:
+    groups: dict[str, list[int]] = {}
+    for i, c in enumerate(parts.cushions):
+        groups.setdefault(c.pad, []).append(i)
+    return groups
+
+
+def _cushion_states(parts: Elements, q: np.ndarray) -> list[tuple[float, CushionState]]:
+    """Gap and state of every cushion, each pad type evaluated in one vectorised call."""
+    gaps = _cushion_gaps(parts, q)
+    out: list[tuple[float, CushionState] | None] = [None] * len(gaps)
+    for idx in _by_pad(parts).values():
+        c0 = parts.cushions[idx[0]]
+        state = c0.model.evaluate(c0.supply_pressure, gaps[idx], parts.ambient)
+        for j, i in enumerate(idx):
+            out[i] = (float(gaps[i]), _pick(state, j))
+    return [o for o in out if o is not None]
+
+
+def cushion_warnings(parts: Elements, q: np.ndarray) -> list[str]:
+    """Validity warnings of the cushion models at displacement q, one line per rule and pad."""
+    gaps = _cushion_gaps(parts, q)
+    warnings = []
+    for pad, idx in _by_pad(parts).items():
+        c0 = parts.cushions[idx[0]]
+        state = c0.model.evaluate(c0.supply_pressure, gaps[idx], parts.ambient)
+        warnings += [f"pad '{pad}': {w}" for w in state.validity()]
+    return warnings
+
+
+def _pick(state: CushionState, j: int) -> CushionState:
+    """Element ``j`` of a vectorised state (every array field sliced, dicts entry-wise)."""
+
+    def at(a: Any) -> Any:
+        if isinstance(a, dict):
+            return {k: at(v) for k, v in a.items()}
+        if isinstance(a, np.ndarray | float | int | np.generic):
+            arr = np.asarray(a).reshape(-1)
+            return arr[j] if arr.size > 1 else arr[0]
+        return a
+
+    values = {f.name: at(getattr(state, f.name)) for f in dataclasses.fields(state)}
+    return dataclasses.replace(state, **values)
+
+
+def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[Any]]:
+    rows, forces, stiff, states = [], [], [], []
+    for c, (gap, st) in zip(parts.cushions, _cushion_states(parts, q), strict=True):
+        rows.append(parts.row(c.x, c.y))
+        forces.append(float(st.lift))
+        stiff.append(float(st.stiffness))
+        states.append(("cushion", gap, st))
+    for m in parts.magnets:
+        row = parts.row(m.x, m.y)
+        e, st = array_static(m, float(row @ q), parts.speed)
+        km = float(st.stiffness)
+        rows.append(row)
+        forces.append(float(st.lift))
+        stiff.append(km * m.link_stiffness / (km + m.link_stiffness))
+        states.append(("magnet", float(m.ref_gap + row @ q + e), st, e))
+    J = np.array(rows)
+    F = np.array(forces)
+    weight = parts.mass.mass * G0
+    residual = J.T @ F - np.array([weight, 0.0, 0.0])
+    tangent = (J * np.array(stiff)[:, None]).T @ J
+    return residual, tangent, states
+
+
+def solve(design: Design, tol: float = 1e-12, max_iter: int = 60) -> Equilibrium:
+    """Static equilibrium of ``design`` at its operating speed (see the module docstring)."""
+    parts = elements(design)
+    weight = parts.mass.mass * G0
+    scale = np.array([weight, weight * design.body.envelope.length,
+                      weight * design.body.envelope.length])
+    q = np.zeros(3)
+    with np.errstate(all="raise"):
+        residual, tangent, states = _balance(parts, q)
+        for it in range(1, max_iter + 1):
+            if np.all(np.abs(residual) <= tol * scale):
+                return _result(design, parts, q, residual, it - 1, states)
+            try:
+                step = np.linalg.solve(tangent, residual)
+            except np.linalg.LinAlgError:
+                raise SolverError("the pod has no stiffness in heave, pitch or roll: "
+                                  "check the element layout") from None
+            alpha = 1.0
+            while True:
+                try:
+                    trial = _balance(parts, q + alpha * step)
+                    if np.max(np.abs(trial[0]) / scale) < np.max(np.abs(residual) / scale) \
+                            or alpha < 1e-3:
+                        break
+                except SolverError:
+                    if alpha < 1e-6:
+                        raise
+                alpha /= 2
+            q = q + alpha * step
+            residual, tangent, states = trial
+    raise SolverError(f"equilibrium not converged in {max_iter} iterations "
+                      f"(residual {residual} N, N m)")
+
+
+def _result(design: Design, parts: Elements, q: np.ndarray, residual: np.ndarray, iters: int,
+            states: list[Any]) -> Equilibrium:
+    cushions, magnets = [], []
+    warnings = cushion_warnings(parts, q)
+    n_c = len(parts.cushions)
+    for c, (_, gap, st) in zip(parts.cushions, states[:n_c], strict=True):
+        damping = c.damping_override if c.damping_override is not None else float(st.damping)
+        cushions.append(ElementResult(
+            c.name, "cushion", c.x, c.y, gap, float(st.lift), float(st.stiffness), damping,
+            {"pad": c.pad, "mass_flow_kg_s": float(st.mass_flow),
+             "pressures_Pa": {k: float(v) for k, v in st.pressures.items()},
+             "exit_mach": float(st.exit_mach), "knudsen": float(st.knudsen),
+             "damping_source": "design" if c.damping_override is not None else "model"}))
+    for m, (_, gap, st, e) in zip(parts.magnets, states[n_c:], strict=True):
+        km = float(st.stiffness)
+        magnets.append(ElementResult(
+            m.name, "magnet", m.x, m.y, gap, float(st.lift), km, float(st.damping),
+            {"module": m.module, "link_deflection_m": e, "drag_N": float(st.drag),
+             "series_stiffness_N_per_m": km * m.link_stiffness / (km + m.link_stiffness),
+             "transition_speed_m_s": float(st.transition_speed),
+             "lift_to_drag": float(st.lift_to_drag)}))
+    return Equilibrium(design, parts, float(q[0]), float(q[1]), float(q[2]), residual, iters,
+                       cushions, magnets, warnings)

@@ -1,0 +1,1 @@
+"""Pure, vectorised force laws: air cushions and Inductrack magnets (SI in, SI out)."""

@@ -1,0 +1,57 @@
+"""Mass properties of the whole pod: body plus magnet modules (parallel-axis theorem)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from podsim.design.schema import Design, Envelope
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Whole-pod mass [kg], CG in the design frame [m], principal inertia about the CG [kg m^2]."""
+
+    mass: float
+    cg: np.ndarray
+    inertia: np.ndarray  # (Ixx, Iyy, Izz)
+    body_mass: float
+    body_cg: np.ndarray
+    body_inertia: np.ndarray
+
+
+def box_inertia(mass: float, envelope: Envelope) -> np.ndarray:
+    """Uniform solid box about its centre: I_xx = m (W^2 + H^2)/12, etc.
+
+    A stated estimate for a body whose inertia is not given: a real pod shell with its mass
+    near the skin has somewhat larger moments; give ``body.inertia`` when it is known.
+    """
+    length, width, height = envelope.length, envelope.width, envelope.height
+    return mass / 12.0 * np.array(
+        [width**2 + height**2, length**2 + height**2, length**2 + width**2]
+    )
+
+
+def body_inertia(design: Design) -> np.ndarray:
+    b = design.body
+    if b.inertia is not None:
+        return np.array([b.inertia.xx, b.inertia.yy, b.inertia.zz])
+    return box_inertia(b.mass, b.envelope)
+
+
+def mass_properties(design: Design) -> MassProperties:
+    """Combine the body with the modules, each a point mass at its link attachment (x, 0, z)."""
+    b = design.body
+    body_cg = np.array([b.cg.x, b.cg.y, b.cg.z])
+    masses = [b.mass] + [m.mass for m in design.modules]
+    points = [body_cg] + [np.array([m.x, 0.0, m.z]) for m in design.modules]
+    total = float(sum(masses))
+    cg = sum(mi * pi for mi, pi in zip(masses, points, strict=True)) / total
+    own = [body_inertia(design)] + [np.zeros(3) for _ in design.modules]
+    inertia = np.zeros(3)
+    for mi, pi, ii in zip(masses, points, own, strict=True):
+        d = pi - cg
+        inertia += ii + mi * np.array([d[1] ** 2 + d[2] ** 2, d[0] ** 2 + d[2] ** 2,
+                                       d[0] ** 2 + d[1] ** 2])
+    return MassProperties(total, cg, inertia, b.mass, body_cg, own[0])

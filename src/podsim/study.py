@@ -1,0 +1,112 @@
+"""The main job: every analysis podsim has, on one design, written to one folder.
+
+Everything is computed before anything is written, so a bad design leaves no partial output.
+Today the study runs the sizing and the static equilibrium; the modal analysis, maneuvers and the
+HTML report join it as they are built (see the issues).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from rich.console import Console
+
+from podsim import __version__
+
+
+def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
+    from podsim.cli import _jsonable, load_explicit
+    from podsim.design import design_hash, dumps
+    from podsim.equilibrium import solve
+    from podsim.sizing import report
+
+    con = console or Console(quiet=True)
+    steps = ["load and size", "sizing report", "static equilibrium", "write results"]
+    with con.status("") as status:
+        status.update(f"[1/{len(steps)}] {steps[0]}")
+        explicit, intent = load_explicit(design)
+        status.update(f"[2/{len(steps)}] {steps[1]}")
+        sizing = report(explicit, intent).to_dict()
+        status.update(f"[3/{len(steps)}] {steps[2]}")
+        eq = solve(explicit).to_dict()
+        summary = {
+            "podsim_version": __version__,
+            "design": {"name": explicit.name, "sha256": design_hash(explicit),
+                       "source": design},
+            "sizing": sizing,
+            "equilibrium": eq,
+        }
+        status.update(f"[4/{len(steps)}] {steps[3]}")
+        files = {
+            "design.toml": dumps(explicit),
+            "summary.json": json.dumps(_jsonable(summary), indent=2) + "\n",
+            "report.md": _markdown(summary),
+        }
+        _write_all(out_dir, files)
+    con.print(f"study of '{explicit.name}' written to {out_dir}/ "
+              f"({', '.join(sorted(files))})", highlight=False)
+    return summary
+
+
+def _write_all(out_dir: Path, files: dict[str, str]) -> None:
+    """Write into a fresh temporary folder, then move the files into place."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=".podsim-", dir=out_dir.parent))
+    try:
+        for name, text in files.items():
+            (tmp / name).write_text(text, encoding="utf-8")
+        out_dir.mkdir(exist_ok=True)
+        for name in files:
+            os.replace(tmp / name, out_dir / name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _markdown(summary: dict[str, Any]) -> str:
+    s, e = summary["sizing"], summary["equilibrium"]
+    lines = [
+        f"# podsim study: {summary['design']['name']}",
+        "",
+        f"podsim {summary['podsim_version']}, design sha256 `{summary['design']['sha256']}`.",
+        "",
+        "## Sizing",
+        "",
+        "| quantity | value |",
+        "|---|---|",
+    ]
+    for key, value in s.items():
+        if key in ("podsim_version", "design", "warnings"):
+            continue
+        lines.append(f"| {key} | {_cell(value)} |")
+    lines += [
+        "",
+        "## Static equilibrium",
+        "",
+        f"Heave {e['heave_m']:.6g} m, pitch {e['pitch_rad']:.6g} rad (+ nose down), "
+        f"roll {e['roll_rad']:.6g} rad; force residual {e['residual']['force_over_weight']:.2e}"
+        " of the weight.",
+        "",
+        "| element | kind | x [m] | y [m] | gap [mm] | force [N] | k [N/m] | c [N s/m] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for el in e["elements"]:
+        lines.append(
+            f"| {el['name']} | {el['kind']} | {el['x_m']:.3f} | {el['y_m']:.3f} | "
+            f"{el['gap_m'] * 1e3:.4f} | {el['force_N']:.1f} | {el['stiffness_N_per_m']:.4g} | "
+            f"{el['damping_N_s_per_m']:.4g} |")
+    warnings = list(dict.fromkeys(s.get("warnings", []) + e.get("warnings", [])))
+    if warnings:
+        lines += ["", "## Warnings", ""] + [f"- {w}" for w in warnings]
+    return "\n".join(lines) + "\n"
+
+
+def _cell(value: Any) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)

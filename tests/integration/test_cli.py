@@ -1,0 +1,98 @@
+"""The podsim command end to end, as a user runs it (a real subprocess)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+
+def podsim(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "podsim", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=300, check=False)
+
+
+@pytest.fixture(scope="module")
+def broken(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    from podsim.design import dumps, load
+
+    path = tmp_path_factory.mktemp("bad") / "broken.toml"
+    toml = dumps(load("industrial-pod")).replace("nominal_gap = 0.001\n",
+                                                   'nominal_gap = "3 kg"\n', 1)
+    assert '"3 kg"' in toml
+    path.write_text(toml, encoding="utf-8")
+    return path
+
+
+def test_validate_broken_file_exits_2_and_names_the_field(broken: Path) -> None:
+    res = podsim("design", "validate", str(broken))
+    assert res.returncode == 2
+    assert "cushions.nominal_gap" in res.stderr
+    assert "3 kg" in res.stderr
+    assert "Traceback" not in res.stderr
+
+
+def test_validate_preset() -> None:
+    res = podsim("design", "validate", "industrial-pod")
+    assert res.returncode == 0, res.stderr
+    assert "valid intent" in res.stdout
+
+
+def test_equilibrium_json_balances() -> None:
+    res = podsim("equilibrium", "--json")
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    total = sum(e["force_N"] for e in data["elements"])
+    assert abs(total - data["weight_N"]) <= 1e-9 * data["weight_N"]
+    kinds = {e["kind"] for e in data["elements"]}
+    assert kinds == {"cushion", "magnet"}
+    for key in ("mass_kg", "inertia_kg_m2", "heave_m", "pitch_rad", "roll_rad"):
+        assert key in data
+    assert set(data["inertia_kg_m2"]) == {"xx", "yy", "zz"}
+    for e in data["elements"]:
+        assert set(e) >= {"name", "kind", "x_m", "y_m", "gap_m", "force_N",
+                          "stiffness_N_per_m", "damping_N_s_per_m"}
+
+
+def test_size_json_reports_the_budget() -> None:
+    res = podsim("size", "--json")
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    assert data["air_flow_over_alpha_budget"] == pytest.approx(
+        data["air_mass_flow_kg_s"] / 0.2, rel=1e-12)
+    assert data["eds_load_share"] == pytest.approx(0.2, rel=1e-6)
+
+
+def test_design_size_writes_a_valid_design(tmp_path: Path) -> None:
+    out = tmp_path / "pod.toml"
+    res = podsim("design", "size", "industrial-pod", "-o", str(out))
+    assert res.returncode == 0, res.stderr
+    again = podsim("design", "validate", str(out))
+    assert again.returncode == 0, again.stderr
+    assert "valid design" in again.stdout
+
+
+def test_bad_input_writes_nothing(broken: Path, tmp_path: Path) -> None:
+    out = tmp_path / "never.toml"
+    res = podsim("design", "size", str(broken), "-o", str(out))
+    assert res.returncode == 2
+    assert not out.exists()
+    study_dir = tmp_path / "study"
+    res = podsim("study", "--design", str(broken), "--out", str(study_dir))
+    assert res.returncode == 2
+    assert not study_dir.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_study_writes_its_files(tmp_path: Path) -> None:
+    res = podsim("study", "--out", str(tmp_path / "run"))
+    assert res.returncode == 0, res.stderr
+    files = {p.name for p in (tmp_path / "run").iterdir()}
+    assert {"summary.json", "report.md", "design.toml"} <= files
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["design"]["name"] == "industrial-pod"
+    assert len(summary["design"]["sha256"]) == 64
+    assert summary["equilibrium"]["residual"]["force_over_weight"] < 1e-9

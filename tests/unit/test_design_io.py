@@ -1,0 +1,177 @@
+"""Design files: load, validate, round-trip, hash, and the errors bad input gets."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from podsim.design import Design, Intent, design_hash, dumps, from_dict, load, loads, save, to_dict
+from podsim.errors import DesignError
+
+
+def _fields(exc: pytest.ExceptionInfo[DesignError]) -> list[str]:
+    return [p.field for p in exc.value.problems]
+
+
+def test_preset_is_an_intent_with_a_note_for_every_input(intent: Intent) -> None:
+    assert intent.name == "industrial-pod"
+    assert intent.vehicle.mass == 26000.0
+    assert intent.cushions.count == 20
+    # The preset's promise: every value carries its source or reason.
+    data = to_dict(intent)
+    leaves = []
+
+    def walk(node: Any, path: str) -> None:
+        if isinstance(node, dict):
+            for k, v in node.items():
+                walk(v, f"{path}.{k}" if path else k)
+        else:
+            leaves.append(path)
+
+    walk({k: v for k, v in data.items() if k not in ("kind", "name", "description", "notes")}, "")
+    undocumented = [
+        leaf for leaf in leaves
+        if not any(leaf == key or leaf.startswith(key + ".") for key in intent.notes)
+    ]
+    assert undocumented == []
+
+
+def test_round_trip_is_exact(design: Design, tmp_path: Path) -> None:
+    path = tmp_path / "pod.toml"
+    save(design, path)
+    again = load(path)
+    assert again == design
+    assert dumps(again) == dumps(design)
+    assert design_hash(again) == design_hash(design)
+
+
+def test_intent_round_trip(intent: Intent) -> None:
+    assert loads(dumps(intent)) == intent
+
+
+def test_units_and_numbers_give_the_same_design(intent: Intent) -> None:
+    data = to_dict(intent)
+    data["cushions"]["nominal_gap"] = "1 mm"
+    data["vehicle"]["mass"] = "26000 kg"
+    assert from_dict(data) == intent
+    assert design_hash(from_dict(data)) == design_hash(intent)
+
+
+def test_hash_changes_with_content(design: Design) -> None:
+    moved = design.replace({"body.cg.x": design.body.cg.x + 0.01})
+    assert design_hash(moved) != design_hash(design)
+
+
+def test_designs_are_immutable(design: Design) -> None:
+    with pytest.raises(Exception, match="frozen"):
+        design.body.mass = 1.0  # type: ignore[misc]
+
+
+def _broken(intent: Intent, path: list[Any], value: Any) -> dict[str, Any]:
+    data = to_dict(intent)
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    if value is _DELETE:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return data
+
+
+_DELETE = object()
+
+
+@pytest.mark.parametrize(
+    ("path", "value", "field", "rule"),
+    [
+        (["vehicle", "mas"], 3.0, "vehicle.mas", "unknown key"),
+        (["vehicle", "mass"], _DELETE, "vehicle.mass", "required value is missing"),
+        (["cushions", "nominal_gap"], "3 kg", "cushions.nominal_gap", "is not a length"),
+        (["vehicle", "mass"], -5.0, "vehicle.mass", "greater than 0"),
+        (["vehicle", "mass"], 0.0, "vehicle.mass", "greater than 0"),
+        (["cushions", "nominal_gap"], "-1 mm", "cushions.nominal_gap", "greater than 0"),
+        (["cushions", "pad", "body_radius"], "0 m", "cushions.pad.body_radius", "greater than 0"),
+        (["cushions", "pitch"], "0.5 m", "cushions.pitch", "overlap"),
+        (["cushions", "pitch"], "3 m", "cushions.pitch", "exceeds the body length"),
+        (["cushions", "max_supply_pressure"], "150 Pa", "cushions.max_supply_pressure",
+         "cannot carry"),
+        (["cushions", "pad", "type"], "square", "cushions.pad", "tag"),
+        (["kind"], "pod", "kind", "must be 'design' or 'intent'"),
+    ],
+)
+def test_bad_intent_names_field_value_and_rule(
+    intent: Intent, path: list[Any], value: Any, field: str, rule: str
+) -> None:
+    with pytest.raises(DesignError) as exc:
+        from_dict(_broken(intent, path, value))
+    assert field in _fields(exc), str(exc.value)
+    assert rule in str(exc.value)
+
+
+def test_cushion_outside_outline_and_overlap_in_design(design: Design) -> None:
+    data = to_dict(design)
+    data["cushions"][0]["x"] = 11.8  # radius 0.6 m reaches past the 12 m half-length
+    with pytest.raises(DesignError) as exc:
+        from_dict(data)
+    assert "cushions[0]" in _fields(exc)
+    assert "beyond the body outline" in str(exc.value)
+
+    data = to_dict(design)
+    data["cushions"][1]["x"] = data["cushions"][0]["x"] + 0.1
+    data["cushions"][1]["y"] = data["cushions"][0]["y"]
+    with pytest.raises(DesignError, match="overlaps cushions") as exc:
+        from_dict(data)
+    assert "cushions[1]" in _fields(exc)
+
+
+def test_design_that_cannot_levitate_at_any_gap(design: Design) -> None:
+    data = to_dict(design)
+    data["body"]["mass"] = 1e7
+    with pytest.raises(DesignError, match="cannot levitate at any gap") as exc:
+        from_dict(data)
+    assert "pads" in _fields(exc)
+
+
+def test_dangling_references(design: Design) -> None:
+    data = to_dict(design)
+    data["cushions"][3]["pad"] = "nope"
+    data["magnets"][0]["module"] = "middle"
+    with pytest.raises(DesignError) as exc:
+        from_dict(data)
+    assert {"cushions[3].pad", "magnets[0].module"} <= set(_fields(exc))
+
+
+def test_note_for_a_missing_field(intent: Intent) -> None:
+    data = to_dict(intent)
+    data["notes"]["vehicle.colour"] = "red"
+    with pytest.raises(DesignError, match="note refers to no field"):
+        from_dict(data)
+
+
+def test_bad_toml_and_missing_file(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text("kind = [", encoding="utf-8")
+    with pytest.raises(DesignError, match="not valid TOML"):
+        load(bad)
+    with pytest.raises(DesignError, match="neither a readable file nor a preset"):
+        load(tmp_path / "absent.toml")
+
+
+def test_failed_save_leaves_no_file(design: Design, tmp_path: Path) -> None:
+    target = tmp_path / "missing-dir" / "pod.toml"
+    with pytest.raises(FileNotFoundError):
+        save(design, target)
+    assert not target.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_saved_file_is_plain_si_toml(design: Design, tmp_path: Path) -> None:
+    path = tmp_path / "pod.toml"
+    save(design, path)
+    data = tomllib.loads(path.read_text("utf-8"))
+    assert data["kind"] == "design"
+    assert isinstance(data["body"]["mass"], float)
