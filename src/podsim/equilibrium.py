@@ -100,9 +100,9 @@ class Equilibrium:
                 for k, v in entry["pressures_Pa"].items()
             }
         by_module: dict[str, dict[str, float]] = {}
-        for _m, el in zip(self.magnets, self.parts.magnets, strict=True):
-            mod = by_module.setdefault(el.module, {"array_length_m": el.length, "mass_kg": 0.0})
-            mod["mass_kg"] += el.mass
+        for mel in self.parts.magnets:
+            mod = by_module.setdefault(mel.module, {"array_length_m": mel.length, "mass_kg": 0.0})
+            mod["mass_kg"] += mel.mass
         return {
             "podsim_version": __version__,
             "design": {"name": self.design.name, "sha256": design_hash(self.design)},
@@ -211,7 +211,10 @@ def _pick(state: CushionState, j: int) -> CushionState:
 
 
 def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[Any]]:
-    rows, forces, stiff, states = [], [], [], []
+    rows: list[np.ndarray] = []
+    forces: list[float] = []
+    stiff: list[float] = []
+    states: list[Any] = []
     for c, (gap, st) in zip(parts.cushions, _cushion_states(parts, q), strict=True):
         rows.append(parts.row(c.x, c.y))
         forces.append(float(st.lift))
@@ -219,12 +222,12 @@ def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, li
         states.append(("cushion", gap, st))
     for m in parts.magnets:
         row = parts.row(m.x, m.y)
-        e, st = array_static(m, float(row @ q), parts.speed)
-        km = float(st.stiffness)
+        e, mst = array_static(m, float(row @ q), parts.speed)
+        km = float(mst.stiffness)
         rows.append(row)
-        forces.append(float(st.lift))
+        forces.append(float(mst.lift))
         stiff.append(km * m.link_stiffness / (km + m.link_stiffness))
-        states.append(("magnet", float(m.ref_gap + row @ q + e), st, e))
+        states.append(("magnet", float(m.ref_gap + row @ q + e), mst, e))
     J = np.array(rows)
     F = np.array(forces)
     weight = parts.mass.mass * G0

@@ -54,4 +54,4 @@ def mass_properties(design: Design) -> MassProperties:
         d = pi - cg
         inertia += ii + mi * np.array([d[1] ** 2 + d[2] ** 2, d[0] ** 2 + d[2] ** 2,
                                        d[0] ** 2 + d[1] ** 2])
-    return MassProperties(total, cg, inertia, b.mass, body_cg, own[0])
+    return MassProperties(total, np.asarray(cg, dtype=float), inertia, b.mass, body_cg, own[0])

@@ -92,7 +92,7 @@ def size(intent: Intent) -> Design:
     pad_data = lay.pad.model_dump() | {"supply_pressure": p_s}
     pad = _PAD_TYPES[lay.pad.type].model_validate(pad_data)
     per_row = lay.count // lay.rows
-    cushions = []
+    cushions: list[Cushion] = []
     for j in range(per_row):  # front to rear, then left to right
         x = ((per_row - 1) / 2 - j) * lay.pitch
         for i in range(lay.rows):

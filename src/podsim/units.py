@@ -42,7 +42,7 @@ def _a(kind: str) -> str:
 def _registry() -> Any:
     import pint
 
-    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    ureg: Any = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     # "g" is the gram in pint; acceleration in multiples of standard gravity is written "g0".
     ureg.define("g0 = 9.80665 * meter / second ** 2")
     return ureg

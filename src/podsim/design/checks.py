@@ -64,9 +64,9 @@ def _design_refs(d: Design) -> list[Problem]:
     if d.magnets and d.track is None:
         out.append(Problem("track", None, "required when the design has magnets"))
     used = {m.module for m in d.magnets}
-    for i, m in enumerate(d.modules):
-        if m.name not in used:
-            out.append(Problem(f"modules[{i}].name", m.name, "module carries no magnet array"))
+    for i, mod in enumerate(d.modules):
+        if mod.name not in used:
+            out.append(Problem(f"modules[{i}].name", mod.name, "module carries no magnet array"))
     return out
 
 
@@ -127,9 +127,9 @@ def _design_geometry(d: Design) -> list[Problem]:
                 Problem(f"magnets[{i}]", {"x": x, "y": m.y, "length": m.length},
                         "magnet array extends beyond the body outline")
             )
-    for i, m in enumerate(d.modules):
-        if not 0.0 <= m.z <= env.height:
-            out.append(Problem(f"modules[{i}].z", m.z, "link attachment must lie within the "
+    for i, mod in enumerate(d.modules):
+        if not 0.0 <= mod.z <= env.height:
+            out.append(Problem(f"modules[{i}].z", mod.z, "link attachment must lie within the "
                                                        "envelope height"))
     return out
 

@@ -1,0 +1,352 @@
+"""Fitted cushion map F(p_s, h) from a table of points (MODEL.md §3b, the paper's route).
+
+Fit form (a documented choice): a total-degree polynomial in logarithmic variables,
+
+    ln F = sum_{i + j <= degree} c_ij xi^i eta^j,
+    xi  = (ln(p_s - p_a) - x_mid) / x_half,    eta = (ln h - y_mid) / y_half,
+
+where (x_mid +- x_half) and (y_mid +- y_half) span the table, so the fitted box is
+xi, eta in [-1, 1]. Why this form: the reduced-order laws are close to power laws in the
+gauge supply pressure and the gap (choked plenum: F ~ p_s / h), which are exactly linear in
+these variables, and a fit of ln F weights every point by its relative error. The optional mass
+flow map uses the same form. The coefficients are the linear least-squares solution
+(:func:`numpy.linalg.lstsq`), so a map is a deterministic function of its table: it is stored
+as the table and refitted on load.
+
+Stiffness is the analytic derivative of the fit, ``k = -dF/dh = -(F/h) d(ln F)/d(ln h)``.
+Evaluation outside the fitted box extrapolates (never clips) and adds a validity warning.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.polynomial.polynomial as npoly
+from numpy.typing import ArrayLike, NDArray
+
+from podsim.forces.cushion import CushionState, ValidityRule
+from podsim.forces.gas import Ambient, _as_float_array, _require_above, _require_positive
+
+FloatArray = NDArray[np.float64]
+
+__all__ = ["CushionMap"]
+
+_KEYS_REQUIRED = ("ambient_pressure", "degree", "p_supply", "gap", "lift")
+_KEYS_OPTIONAL = ("kind", "mass_flow")
+
+
+def _monomials(degree: int) -> list[tuple[int, int]]:
+    return [(i, j) for i in range(degree + 1) for j in range(degree + 1 - i)]
+
+
+@dataclass(frozen=True)
+class _LogPoly:
+    """Least-squares fit of ln(values) on the monomials of (xi, eta)."""
+
+    coefficients: FloatArray  # (degree + 1, degree + 1), c[i, j], zero where i + j > degree
+    rms_relative_error: float
+    max_relative_error: float
+
+
+def _fit(xi: FloatArray, eta: FloatArray, values: FloatArray, degree: int, what: str) -> _LogPoly:
+    terms = _monomials(degree)
+    design = np.stack([xi**i * eta**j for i, j in terms], axis=1)
+    sol, _, rank, _ = np.linalg.lstsq(design, np.log(values), rcond=None)
+    if rank < len(terms):
+        raise ValueError(
+            f"{what} table is rank-deficient for degree {degree}: {len(terms)} coefficients, "
+            f"rank {rank} (need enough distinct p_supply and gap values)"
+        )
+    coef = np.zeros((degree + 1, degree + 1))
+    for (i, j), c in zip(terms, sol, strict=True):
+        coef[i, j] = c
+    rel = np.exp(npoly.polyval2d(xi, eta, coef)) / values - 1.0
+    return _LogPoly(
+        coefficients=coef,
+        rms_relative_error=float(np.sqrt(np.mean(rel**2))),
+        max_relative_error=float(np.max(np.abs(rel))),
+    )
+
+
+@dataclass(frozen=True)
+class CushionMap:
+    """Cushion lift (and optionally mass flow) fitted to a table of (p_s, h, F) points.
+
+    Build it with :meth:`fit` (arrays), :meth:`from_dict` or directly from the table tuples;
+    the coefficients are always refitted, deterministically, from the table.
+
+    Parameters
+    ----------
+    table_p_supply, table_gap, table_lift : tuple of float
+        The table: absolute supply pressure [Pa] (> ambient_pressure), gap [m] (> 0) and lift
+        [N] (> 0, the fit is in ln F), one entry per point.
+    ambient_pressure : float
+        Tube pressure p_a [Pa] the table was produced at; the map is valid only there.
+    degree : int
+        Total degree of the polynomial in (xi, eta), >= 1; needs at least
+        (degree + 1)(degree + 2)/2 points spanning both variables.
+    table_mass_flow : tuple of float, optional
+        Mass flow [kg/s] per point (> 0), fitted with the same form.
+
+    Attributes
+    ----------
+    coefficients : ndarray
+        ``c[i, j]`` of ``ln F = sum c_ij xi^i eta^j`` (zero for i + j > degree).
+    p_range, h_range : tuple of float
+        The fitted box [Pa], [m] (table minimum and maximum).
+    rms_relative_error, max_relative_error : float
+        Relative error of the fitted lift on the table's own points.
+    """
+
+    table_p_supply: tuple[float, ...]
+    table_gap: tuple[float, ...]
+    table_lift: tuple[float, ...]
+    ambient_pressure: float
+    degree: int = 2
+    table_mass_flow: tuple[float, ...] | None = None
+    coefficients: FloatArray = field(init=False, repr=False, compare=False)
+    mass_flow_coefficients: FloatArray | None = field(init=False, repr=False, compare=False)
+    p_range: tuple[float, float] = field(init=False)
+    h_range: tuple[float, float] = field(init=False)
+    rms_relative_error: float = field(init=False)
+    max_relative_error: float = field(init=False)
+    mass_flow_rms_relative_error: float = field(init=False)
+    mass_flow_max_relative_error: float = field(init=False)
+    _scaling: tuple[float, float, float, float] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        set_ = object.__setattr__  # frozen dataclass: derived fields are set once, here
+        if not (math.isfinite(self.ambient_pressure) and self.ambient_pressure > 0.0):
+            raise ValueError(f"ambient_pressure must be > 0 Pa, got {self.ambient_pressure}")
+        if isinstance(self.degree, bool) or not isinstance(self.degree, int) or self.degree < 1:
+            raise ValueError(f"degree must be an integer >= 1, got {self.degree!r}")
+        ps = _require_above(
+            "p_supply", self.table_p_supply, self.ambient_pressure, "ambient_pressure"
+        )
+        h = _require_positive("gap", self.table_gap, "m")
+        f = _require_positive("lift", self.table_lift, "N")
+        n = ps.size
+        for name, arr in (("gap", h), ("lift", f)):
+            if arr.ndim != 1 or arr.size != n or ps.ndim != 1:
+                raise ValueError(
+                    f"{name} must be a 1-D table of the length of p_supply ({n}), "
+                    f"got shape {arr.shape}"
+                )
+        n_terms = len(_monomials(self.degree))
+        if n < n_terms:
+            raise ValueError(
+                f"p_supply: degree {self.degree} needs at least {n_terms} points, got {n}"
+            )
+        x = np.log(ps - self.ambient_pressure)
+        y = np.log(h)
+        x_mid, x_half = 0.5 * (x.max() + x.min()), 0.5 * (x.max() - x.min())
+        y_mid, y_half = 0.5 * (y.max() + y.min()), 0.5 * (y.max() - y.min())
+        if x_half == 0.0 or y_half == 0.0:
+            which = "p_supply" if x_half == 0.0 else "gap"
+            raise ValueError(f"{which} must take at least two distinct values in the table")
+        xi, eta = (x - x_mid) / x_half, (y - y_mid) / y_half
+        fit_f = _fit(xi, eta, f, self.degree, "lift")
+        set_(self, "_scaling", (float(x_mid), float(x_half), float(y_mid), float(y_half)))
+        set_(self, "coefficients", fit_f.coefficients)
+        set_(self, "rms_relative_error", fit_f.rms_relative_error)
+        set_(self, "max_relative_error", fit_f.max_relative_error)
+        set_(self, "p_range", (float(ps.min()), float(ps.max())))
+        set_(self, "h_range", (float(h.min()), float(h.max())))
+        if self.table_mass_flow is None:
+            set_(self, "mass_flow_coefficients", None)
+            set_(self, "mass_flow_rms_relative_error", math.nan)
+            set_(self, "mass_flow_max_relative_error", math.nan)
+        else:
+            m = _require_positive("mass_flow", self.table_mass_flow, "kg/s")
+            if m.shape != ps.shape:
+                raise ValueError(
+                    f"mass_flow must be a 1-D table of the length of p_supply ({n}), "
+                    f"got shape {m.shape}"
+                )
+            fit_m = _fit(xi, eta, m, self.degree, "mass_flow")
+            set_(self, "mass_flow_coefficients", fit_m.coefficients)
+            set_(self, "mass_flow_rms_relative_error", fit_m.rms_relative_error)
+            set_(self, "mass_flow_max_relative_error", fit_m.max_relative_error)
+
+    # construction ---------------------------------------------------------------------------
+    @classmethod
+    def fit(
+        cls,
+        p_supply: ArrayLike,
+        gap: ArrayLike,
+        lift: ArrayLike,
+        *,
+        ambient_pressure: float,
+        mass_flow: ArrayLike | None = None,
+        degree: int = 2,
+    ) -> CushionMap:
+        """Fit a map to points (arrays broadcast together and are flattened)."""
+        arrays = [_as_float_array("p_supply", p_supply), _as_float_array("gap", gap)]
+        arrays.append(_as_float_array("lift", lift))
+        if mass_flow is not None:
+            arrays.append(_as_float_array("mass_flow", mass_flow))
+        try:
+            flat = [a.ravel() for a in np.broadcast_arrays(*arrays)]
+        except ValueError as exc:
+            shapes = ", ".join(str(a.shape) for a in arrays)
+            raise ValueError(
+                f"p_supply, gap, lift (mass_flow) must broadcast together, got {shapes}"
+            ) from exc
+        as_tuple = [tuple(float(v) for v in a) for a in flat]
+        return cls(
+            table_p_supply=as_tuple[0],
+            table_gap=as_tuple[1],
+            table_lift=as_tuple[2],
+            ambient_pressure=float(ambient_pressure),
+            degree=degree,
+            table_mass_flow=as_tuple[3] if mass_flow is not None else None,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The table, tube pressure and degree (plain Python types, TOML/JSON friendly)."""
+        out: dict[str, Any] = {
+            "kind": "cushion_map",
+            "ambient_pressure": self.ambient_pressure,
+            "degree": self.degree,
+            "p_supply": list(self.table_p_supply),
+            "gap": list(self.table_gap),
+            "lift": list(self.table_lift),
+        }
+        if self.table_mass_flow is not None:
+            out["mass_flow"] = list(self.table_mass_flow)
+        return out
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> CushionMap:
+        """Rebuild (refit) a map from :meth:`to_dict` output; unknown or missing keys raise."""
+        unknown = sorted(set(d) - set(_KEYS_REQUIRED) - set(_KEYS_OPTIONAL))
+        if unknown:
+            raise ValueError(f"unknown key(s) in cushion map: {unknown}")
+        missing = [k for k in _KEYS_REQUIRED if k not in d]
+        if missing:
+            raise ValueError(f"missing key(s) in cushion map: {missing}")
+        if d.get("kind", "cushion_map") != "cushion_map":
+            raise ValueError(f"kind must be 'cushion_map', got {d['kind']!r}")
+        mass_flow = d.get("mass_flow")
+        return cls(
+            table_p_supply=tuple(float(v) for v in d["p_supply"]),
+            table_gap=tuple(float(v) for v in d["gap"]),
+            table_lift=tuple(float(v) for v in d["lift"]),
+            ambient_pressure=float(d["ambient_pressure"]),
+            degree=d["degree"],
+            table_mass_flow=None if mass_flow is None else tuple(float(v) for v in mass_flow),
+        )
+
+    # evaluation -----------------------------------------------------------------------------
+    def _coords(self, p_supply: ArrayLike, gap: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        ps = _require_above("p_supply", p_supply, self.ambient_pressure, "the map's p_a")
+        h = _require_positive("gap", gap, "m")
+        ps, h = np.broadcast_arrays(ps, h)
+        x_mid, x_half, y_mid, y_half = self._scaling
+        xi = (np.log(ps - self.ambient_pressure) - x_mid) / x_half
+        eta = (np.log(h) - y_mid) / y_half
+        return xi, eta
+
+    def lift(self, p_supply: ArrayLike, gap: ArrayLike) -> FloatArray:
+        """Fitted lift F [N] (extrapolated outside the fitted box)."""
+        xi, eta = self._coords(p_supply, gap)
+        return np.asarray(np.exp(npoly.polyval2d(xi, eta, self.coefficients)), dtype=np.float64)
+
+    def stiffness(self, p_supply: ArrayLike, gap: ArrayLike) -> FloatArray:
+        """``k = -dF/dh = -(F/h) (d ln F/d eta) / y_half`` [N/m], the fit's analytic derivative."""
+        xi, eta = self._coords(p_supply, gap)
+        c = self.coefficients
+        lnf = npoly.polyval2d(xi, eta, c)
+        dlnf_deta = npoly.polyval2d(xi, eta, npoly.polyder(c, axis=1))
+        h = np.broadcast_to(np.asarray(gap, dtype=np.float64), lnf.shape)
+        return np.asarray(-np.exp(lnf) * dlnf_deta / (self._scaling[3] * h), dtype=np.float64)
+
+    def mass_flow(self, p_supply: ArrayLike, gap: ArrayLike) -> FloatArray:
+        """Fitted mass flow [kg/s]; NaN if the table had no mass flow."""
+        xi, eta = self._coords(p_supply, gap)
+        if self.mass_flow_coefficients is None:
+            return np.full(xi.shape, np.nan)
+        return np.asarray(
+            np.exp(npoly.polyval2d(xi, eta, self.mass_flow_coefficients)), dtype=np.float64
+        )
+
+    def evaluate(
+        self,
+        p_supply: ArrayLike,
+        gap: ArrayLike,
+        ambient: Ambient,
+        damping: ArrayLike = math.nan,
+    ) -> CushionState:
+        """Map lift and stiffness as a :class:`CushionState` (same interface as the 3a models).
+
+        ``damping`` [N s/m] is passed through (the map has no damping model; NaN by default).
+        Pressures, Mach, Knudsen and Reynolds numbers are not known to a map (empty / NaN).
+        Points outside the fitted box are extrapolated and flagged by ``validity()``.
+        ``ambient.pressure`` must equal the map's ``ambient_pressure`` (relative 1e-9).
+        """
+        if not math.isclose(ambient.pressure, self.ambient_pressure, rel_tol=1e-9):
+            raise ValueError(
+                f"ambient.pressure must equal the map's ambient_pressure "
+                f"({self.ambient_pressure:g} Pa), got {ambient.pressure:g} Pa"
+            )
+        lift = self.lift(p_supply, gap)
+        shape = lift.shape
+        ps, h = np.broadcast_arrays(
+            np.asarray(p_supply, dtype=np.float64), np.asarray(gap, dtype=np.float64)
+        )
+        c = np.broadcast_to(np.asarray(damping, dtype=np.float64), shape).copy()
+        nan = np.full(shape, np.nan)
+        return CushionState(
+            lift=lift,
+            mass_flow=self.mass_flow(p_supply, gap),
+            stiffness=self.stiffness(p_supply, gap),
+            damping=c,
+            pressures={},
+            exit_mach=nan,
+            knudsen=nan.copy(),
+            reynolds=nan.copy(),
+            choked={},
+            indicators={"p_supply": np.array(ps), "gap": np.array(h)},
+            rules=(
+                ValidityRule(
+                    "p_supply",
+                    self.p_range[0],
+                    self.p_range[1],
+                    "supply pressure outside the fitted box: the map is extrapolated",
+                ),
+                ValidityRule(
+                    "gap",
+                    self.h_range[0],
+                    self.h_range[1],
+                    "gap outside the fitted box: the map is extrapolated",
+                ),
+            ),
+        )
+
+    def max_lift(self, p_supply: ArrayLike, ambient: Ambient) -> FloatArray:
+        """Supremum of the fitted lift over the fitted gap range ``h_range`` [N].
+
+        Exact for the polynomial: for each p_s the maximum of ln F(eta) on eta in [-1, 1] is at
+        an end or at a real root of d ln F/d eta inside.
+        """
+        if not math.isclose(ambient.pressure, self.ambient_pressure, rel_tol=1e-9):
+            raise ValueError(
+                f"ambient.pressure must equal the map's ambient_pressure "
+                f"({self.ambient_pressure:g} Pa), got {ambient.pressure:g} Pa"
+            )
+        ps = _require_above("p_supply", p_supply, self.ambient_pressure, "the map's p_a")
+        x_mid, x_half, _, _ = self._scaling
+        xi = (np.log(ps - self.ambient_pressure) - x_mid) / x_half
+        out = np.empty(xi.size)
+        c = self.coefficients
+        for k, x in enumerate(xi.ravel()):
+            q = npoly.polyval(x, c)  # coefficients of the polynomial in eta, via axis 0
+            candidates = [-1.0, 1.0]
+            roots = npoly.polyroots(npoly.polyder(q)) if q.size > 1 else np.array([])
+            candidates += [float(r.real) for r in roots if abs(r.imag) < 1e-12 and -1 < r.real < 1]
+            out[k] = math.exp(max(float(npoly.polyval(e, q)) for e in candidates))
+        return out.reshape(xi.shape)
