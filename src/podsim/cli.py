@@ -14,8 +14,9 @@ import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
-from podsim.errors import DesignError, PodsimError, SolverError
+from podsim.errors import DesignError, PodsimError, Problem, SolverError
 
 app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
                   no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
@@ -24,7 +25,7 @@ app.add_typer(design_app, name="design")
 
 # Wide tables when piped (rich would fold them to 80 columns).
 out = Console(width=None if sys.stdout.isatty() else 140)
-err = Console(stderr=True)
+err = Console(stderr=True, width=None if sys.stderr.isatty() else 140)
 DEFAULT_DESIGN = "industrial-pod"
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -40,16 +41,21 @@ def _friendly(func: F) -> F:
         try:
             return func(*args, **kwargs)
         except DesignError as exc:
-            err.print(f"[bold red]error:[/] {exc}", markup=True, highlight=False)
+            _fail("error: ", exc)
             raise typer.Exit(2) from None
         except SolverError as exc:
-            err.print(f"[bold red]solver error:[/] {exc}", markup=True, highlight=False)
+            _fail("solver error: ", exc)
             raise typer.Exit(3) from None
         except PodsimError as exc:
-            err.print(f"[bold red]error:[/] {exc}", markup=True, highlight=False)
+            _fail("error: ", exc)
             raise typer.Exit(2) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+def _fail(prefix: str, exc: Exception) -> None:
+    # Text, not markup: messages contain "[mass]" and the like.
+    err.print(Text.assemble((prefix, "bold red"), str(exc)), highlight=False)
 
 
 def _jsonable(value: Any) -> Any:
@@ -144,7 +150,7 @@ def design_size(
 
     obj = load(intent)
     if not isinstance(obj, Intent):
-        raise DesignError([], f"{intent} is already an explicit design, not an intent")
+        raise DesignError(Problem("intent", intent, "is an explicit design, not an intent"))
     design = size(obj)
     save(design, output)
     out.print(f"wrote {output}", highlight=False)
@@ -169,7 +175,7 @@ def size_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> No
         table.add_row(row.label, _fmt(row.value), row.unit)
     out.print(table)
     for w in rep.warnings:
-        out.print(f"[yellow]warning:[/] {w}", highlight=False)
+        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
 
 
 @app.command("equilibrium")
@@ -217,7 +223,7 @@ def print_equilibrium(data: dict[str, Any]) -> None:
                       f"{e['stiffness_N_per_m']:.4g}", f"{e['damping_N_s_per_m']:.4g}")
     out.print(table)
     for w in data["warnings"]:
-        out.print(f"[yellow]warning:[/] {w}", highlight=False)
+        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
 
 
 @app.command("study")

@@ -58,9 +58,18 @@ def _rule(err: Any) -> str:
 
 def problems_from_validation(exc: ValidationError) -> list[Problem]:
     return [
-        Problem(_path(tuple(e["loc"])), e.get("input"), _rule(e))
+        Problem(_path(tuple(e["loc"])), _MISSING if e["type"] == "missing" else e.get("input"),
+                _rule(e))
         for e in exc.errors(include_url=False)
     ]
+
+
+class _Missing:
+    def __repr__(self) -> str:
+        return "<missing>"
+
+
+_MISSING = _Missing()
 
 
 def from_dict(data: Any, source: str | None = None) -> Design | Intent:
