@@ -1,0 +1,127 @@
+"""The common result of every cushion model, its validity rules and input checks."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from podsim.constants import GAMMA_AIR
+from podsim.forces.gas import (
+    Ambient,
+    _require_above,
+    _require_positive,
+    critical_pressure_ratio,
+)
+
+FloatArray = NDArray[np.float64]
+BoolArray = NDArray[np.bool_]
+ComplexArray = NDArray[np.complex128]
+
+#: Gap range [m] over which the reduced-order solvers are tested to converge (1e-5 to 1e-2 m).
+GAP_RANGE: tuple[float, float] = (1e-5, 1e-2)
+
+_X_CRIT: float = critical_pressure_ratio(GAMMA_AIR)
+
+
+@dataclass(frozen=True)
+class ValidityRule:
+    """One validity limit of a model: ``low <= indicator <= high`` or a warning with ``reason``.
+
+    ``indicator`` names an array attribute of :class:`CushionState` (``knudsen``, ``reynolds``,
+    ``exit_mach``, ``damping``, ...) or a key of :attr:`CushionState.indicators`. NaN values
+    (indicator not defined by the model) never trigger a warning.
+    """
+
+    indicator: str
+    low: float
+    high: float
+    reason: str
+
+
+@dataclass(frozen=True)
+class CushionState:
+    """Steady state of a cushion at given supply pressures and gaps (arrays broadcast together).
+
+    Attributes
+    ----------
+    lift : ndarray
+        Net vertical force on the pad [N], positive up (gauge pressures x the areas they act on).
+    mass_flow : ndarray
+        Air mass flow through the pad [kg/s] (NaN if the model does not know it).
+    stiffness : ndarray
+        ``k = -dF/dh`` [N/m], analytic (implicit differentiation of the flow balance).
+    damping : ndarray
+        ``c`` in ``dF = -k dh - c dh/dt`` [N s/m]; each model states its estimate. Reported as
+        computed: negative values (pneumatic hammer) are not clipped.
+    pressures : dict[str, ndarray]
+        Named internal absolute pressures [Pa].
+    exit_mach : ndarray
+        Mach number (adiabatic sound speed) at the exit to the tube [-].
+    knudsen : ndarray
+        ``lambda(p_exit) / h`` [-], the largest Knudsen number in the gap.
+    reynolds : ndarray
+        Model-specific Reynolds number [-] (see the model's docstring).
+    choked : dict[str, ndarray]
+        Boolean arrays, one per restriction: True where the restriction is choked.
+    indicators : dict[str, ndarray]
+        Further model-specific indicators (e.g. ``gap_ratio``), used by :meth:`validity`.
+    rules : tuple[ValidityRule, ...]
+        The model's validity limits.
+    """
+
+    lift: FloatArray
+    mass_flow: FloatArray
+    stiffness: FloatArray
+    damping: FloatArray
+    pressures: dict[str, FloatArray]
+    exit_mach: FloatArray
+    knudsen: FloatArray
+    reynolds: FloatArray
+    choked: dict[str, BoolArray]
+    indicators: dict[str, FloatArray] = field(default_factory=dict)
+    rules: tuple[ValidityRule, ...] = ()
+
+    def _indicator(self, name: str) -> FloatArray:
+        if name in self.indicators:
+            return np.asarray(self.indicators[name], dtype=np.float64)
+        value = getattr(self, name, None)
+        if value is None:
+            raise KeyError(f"unknown validity indicator {name!r}")
+        return np.asarray(value, dtype=np.float64)
+
+    def validity(self) -> list[str]:
+        """Human-readable warnings, one per rule that some point breaks (empty if all valid)."""
+        out: list[str] = []
+        for rule in self.rules:
+            value = self._indicator(rule.indicator)
+            with np.errstate(invalid="ignore"):
+                bad = (value < rule.low) | (value > rule.high)
+            if not np.any(bad):
+                continue
+            worst = value[bad]
+            out.append(
+                f"{rule.indicator} outside [{rule.low:g}, {rule.high:g}] at {int(bad.sum())} of "
+                f"{bad.size} point(s) (values {worst.min():.3g} to {worst.max():.3g}): "
+                f"{rule.reason}"
+            )
+        return out
+
+
+def _inputs(p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient) -> tuple[FloatArray, FloatArray]:
+    if not isinstance(ambient, Ambient):
+        raise TypeError(f"ambient must be an Ambient, got {type(ambient).__name__}")
+    ps = _require_above("p_supply", p_supply, ambient.pressure, "the ambient pressure")
+    h = _require_positive("gap", gap, "m")
+    ps, h = np.broadcast_arrays(ps, h)
+    return np.array(ps, dtype=np.float64), np.array(h, dtype=np.float64)
+
+
+def _check_geometry(owner: str, name: str, value: float, *, allow_zero: bool = False) -> None:
+    ok = math.isfinite(value) and (value >= 0.0 if allow_zero else value > 0.0)
+    if not ok:
+        rule = ">= 0 m" if allow_zero else "> 0 m"
+        raise ValueError(f"{owner}.{name} must be {rule}, got {value}")
+

@@ -1,0 +1,394 @@
+"""The source paper's plenum cushion (MODEL.md §3a; cushion.md A1'). Conventions: see
+:mod:`podsim.forces.cushion`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from podsim.constants import GAMMA_AIR, R_AIR
+from podsim.forces._roots import solve_decreasing
+from podsim.forces.cushion_state import (
+    _X_CRIT,
+    ComplexArray,
+    CushionState,
+    FloatArray,
+    ValidityRule,
+    _check_geometry,
+    _inputs,
+)
+from podsim.forces.gas import (
+    Ambient,
+    _orifice,
+    _require_above,
+    _require_discharge,
+)
+
+
+@dataclass(frozen=True)
+class _PlenumSolution:
+    ps: FloatArray
+    h: FloatArray
+    pb: FloatArray
+    pc: FloatArray
+    mdot: FloatArray
+    jac: FloatArray  # (..., 2, 2) d(net inflow)/d(p_b, p_c)
+    g_h: FloatArray  # (..., 2) d(net inflow)/dh
+    ratios: tuple[FloatArray, FloatArray, FloatArray]  # p_b/p_s, p_c/p_b, p_a/p_c
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlenumCushion:
+    """Circular plenum cushion as a series restrictor network (MODEL.md §3a, cushion.md A1').
+
+    Network (absolute pressures)::
+
+        p_s --inlet (C_in, A_in)--> p_b (body plenum, volume V_b = A_b body_depth)
+            --lateral slot (C_l, A_l = 2 pi r_p lateral_gap)--> p_c (cavity under the plate,
+              volume V_c = A_p (cavity_depth + h))
+            --edge leak (C_e, L h, L = 2 pi r_b)--> p_a (tube)
+
+    Every restriction is isentropic compressible orifice flow,
+    ``mdot = C A p_up psi(p_down/p_up)/sqrt(R T)`` (:func:`podsim.forces.gas.orifice_mass_flow`),
+    choked below the critical ratio 0.5283; at 100 Pa the edge leak is always choked. The steady
+    mass balance ``mdot_in(p_b) = mdot_l(p_b, p_c) = mdot_e(p_c, h)`` fixes p_b and p_c (nested
+    bracketed Newton: p_b in [p_c, p_s] for given p_c, then p_c in [p_a, p_s]; both residuals are
+    monotone, so the roots are unique).
+
+    Lift (thin walls, the lip underside has no area)::
+
+        F = (p_b - p_a)(A_b - A_p) + (p_c - p_a) A_p
+
+    the body ceiling sees p_b over the footprint A_b = pi r_b^2, the plate top p_b and the plate
+    bottom p_c over the plate area A_p = pi r_p^2 (the plate hangs on pins from the body, so its
+    force is part of the cushion's), the outside of the body p_a.
+
+    Stiffness ``k = -dF/dh = -a . dp/dh`` with ``dp/dh = -G^-1 g_h`` (implicit differentiation
+    of the two residuals ``N = [mdot_in - mdot_l, mdot_l - mdot_e]``, ``G = dN/dp`` (2 x 2),
+    ``g_h = dN/dh = [0, -mdot_e/h]``, ``a = [A_b - A_p, A_p]``).
+
+    Damping: the isothermal lumped-volume dynamics
+    ``(V_i/(R T)) dp_i/dt = N_i - (p_i/(R T)) dV_i/dt`` with ``dV_c/dt = A_p dh/dt`` and V_b
+    constant, linearised: ``x(s) = (sE - G)^-1 (g_h - w s) h(s)``, ``E = diag(V_b, V_c)/(R T)``,
+    ``w = [0, p_c A_p/(R T)]``, ``F(s) = a . x(s) = -K(s) h(s)``. ``K(0) = k`` and the damping is
+    the first-order coefficient ``c = dK/ds(0) = -a . G^-1 (w + E dp/dh)``. The squeeze term
+    ``w`` is dissipative; the lag of the volumes behind the leak (``E dp/dh``) is not, and with
+    the paper-like volumes c comes out **negative** (pneumatic hammer; for a choked single
+    cavity ``c ~ -cavity_depth/h``). It is reported as computed and flagged by
+    :meth:`CushionState.validity`. The expansion holds for frequencies well below 1/tau, with
+    tau = ``indicators["pressure_time_constant"]`` (the slowest pole of ``(sE - G)``);
+    :meth:`dynamic_stiffness` gives the full first-order-in-amplitude response.
+
+    Parameters
+    ----------
+    body_radius : float
+        Cushion footprint radius r_b [m]; edge-leak perimeter L = 2 pi r_b.
+    plate_radius : float
+        Pad plate radius r_p [m], 0 < r_p <= r_b (r_p = r_b: the cavity covers the footprint).
+    lateral_gap : float
+        Radial width of the annular slot around the plate [m]; A_l = 2 pi r_p lateral_gap.
+    inlet_diameter : float
+        Inlet channel diameter [m]; A_in = pi d^2 / 4.
+    body_depth : float
+        Depth of the body plenum [m] (V_b = A_b body_depth; used for the damping only).
+    cavity_depth : float
+        Depth of the cavity under the plate above the lip plane [m], >= 0
+        (V_c = A_p (cavity_depth + h); damping only).
+    inlet_discharge, lateral_discharge, edge_discharge : float
+        Discharge coefficients in (0, 1]. Default 0.61, the contraction coefficient of a
+        sharp-edged slot/orifice, pi/(pi + 2) (Kirchhoff free streamline; ISO 5167 orifice
+        plates C ~ 0.6); Yun & Bliault (2000, p. 52) give 0.5-1.0 for cushion seals. For choked
+        flow real coefficients are higher (~0.8); calibrate against CFD (MODEL.md §3c).
+
+    Notes
+    -----
+    Indicators: ``exit_mach`` is the edge-throat Mach number (1 when choked, else isentropic
+    from p_c/p_a); ``knudsen = lambda(p_throat)/h`` with ``p_throat = max(p_a, 0.5283 p_c)``;
+    ``reynolds = mdot/(L mu)`` = rho u h / mu of the edge jet. Validity: continuum
+    (Kn <= 0.01), inertia-dominated edge jet (Re >= 100, the orifice law has no viscous loss),
+    h/r_b <= 0.02 (uniform plenum pressure, thin edge jet), damping >= 0.
+
+    The solver converges for p_s from just above p_a to 1e5 Pa and h from 1e-5 to 1e-2 m
+    (tested); it is quasi-static (no jet momentum or vortex terms, cushion.md A1').
+
+    References
+    ----------
+    Yun & Bliault, *Theory and Design of Air Cushion Craft* (2000), ch. 2 (plenum cushion,
+    eqs. 2.5, 2.8-2.9, heave stiffness and damping §2.7); Anderson, *Modern Compressible Flow*
+    (isentropic orifice flow); cushion.md A1'.
+    """
+
+    body_radius: float
+    plate_radius: float
+    lateral_gap: float
+    inlet_diameter: float
+    body_depth: float
+    cavity_depth: float
+    inlet_discharge: float = 0.61
+    lateral_discharge: float = 0.61
+    edge_discharge: float = 0.61
+
+    def __post_init__(self) -> None:
+        owner = "PlenumCushion"
+        for name in ("body_radius", "plate_radius", "lateral_gap", "inlet_diameter", "body_depth"):
+            _check_geometry(owner, name, getattr(self, name))
+        _check_geometry(owner, "cavity_depth", self.cavity_depth, allow_zero=True)
+        if self.plate_radius > self.body_radius:
+            raise ValueError(
+                f"{owner}.plate_radius must be <= body_radius ({self.body_radius} m), "
+                f"got {self.plate_radius}"
+            )
+        for name in ("inlet_discharge", "lateral_discharge", "edge_discharge"):
+            _require_discharge(f"{owner}.{name}", getattr(self, name))
+
+    # geometry ---------------------------------------------------------------------------
+    @property
+    def footprint_area(self) -> float:
+        """A_b = pi r_b^2 [m^2]."""
+        return math.pi * self.body_radius**2
+
+    @property
+    def plate_area(self) -> float:
+        """A_p = pi r_p^2 [m^2]."""
+        return math.pi * self.plate_radius**2
+
+    @property
+    def perimeter(self) -> float:
+        """Edge-leak perimeter L = 2 pi r_b [m]."""
+        return 2.0 * math.pi * self.body_radius
+
+    @property
+    def inlet_area(self) -> float:
+        """A_in = pi d_in^2 / 4 [m^2]."""
+        return math.pi * self.inlet_diameter**2 / 4.0
+
+    @property
+    def lateral_area(self) -> float:
+        """A_l = 2 pi r_p lateral_gap [m^2]."""
+        return 2.0 * math.pi * self.plate_radius * self.lateral_gap
+
+    @property
+    def body_volume(self) -> float:
+        """V_b = A_b body_depth [m^3]."""
+        return self.footprint_area * self.body_depth
+
+    def _areas(self) -> tuple[float, float]:
+        return self.footprint_area - self.plate_area, self.plate_area
+
+    # solver ------------------------------------------------------------------------------
+    def _solve(self, ps: FloatArray, h: FloatArray, ambient: Ambient) -> _PlenumSolution:
+        pa = ambient.pressure
+        srt = math.sqrt(R_AIR * ambient.temperature)
+        g_in = self.inlet_discharge * self.inlet_area / srt
+        g_l = self.lateral_discharge * self.lateral_area / srt
+        g_e = self.edge_discharge * self.perimeter * h / srt
+        gam = GAMMA_AIR
+
+        # Warm start of the inner solve: last (p_c, p_b) and the slope dp_b/dp_c (predictor).
+        last = {"pc": np.full_like(ps, pa), "pb": 0.5 * (ps + pa), "slope": np.zeros_like(ps)}
+
+        def inner(pc: FloatArray) -> FloatArray:
+            def residual(pb: FloatArray) -> tuple[FloatArray, FloatArray]:
+                m1, _, d1 = _orifice(g_in, ps, pb, gam)
+                m2, u2, _ = _orifice(g_l, pb, pc, gam)
+                return m1 - m2, d1 - u2
+
+            guess = last["pb"] + last["slope"] * (pc - last["pc"])
+            guess = np.where(np.isfinite(guess), guess, 0.5 * (pc + ps))
+            pb = solve_decreasing(residual, pc, ps, guess, what="body pressure p_b")
+            last["pb"], last["pc"] = pb, pc
+            return pb
+
+        def outer(pc: FloatArray) -> tuple[FloatArray, FloatArray]:
+            pb = inner(pc)
+            m1, _, d1 = _orifice(g_in, ps, pb, gam)
+            _, u2, d2 = _orifice(g_l, pb, pc, gam)
+            me, ue, _ = _orifice(g_e, pc, pa, gam)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                dpb_dpc = d2 / (d1 - u2)  # implicit derivative of the inner balance
+            last["slope"] = dpb_dpc
+            return m1 - me, d1 * dpb_dpc - ue
+
+        # Start from the incompressible series estimate; Newton takes over from there.
+        beta2 = (g_e / g_in) ** 2 + (g_e / g_l) ** 2
+        pc0 = pa + (ps - pa) / (1.0 + beta2)
+        pc = solve_decreasing(outer, np.full_like(ps, pa), ps, pc0, what="cavity pressure p_c")
+        pb = inner(pc)
+
+        _, _, d1 = _orifice(g_in, ps, pb, gam)
+        _, u2, d2 = _orifice(g_l, pb, pc, gam)
+        me, ue, _ = _orifice(g_e, pc, pa, gam)
+        jac = np.empty((*ps.shape, 2, 2))
+        jac[..., 0, 0] = d1 - u2
+        jac[..., 0, 1] = -d2
+        jac[..., 1, 0] = u2
+        jac[..., 1, 1] = d2 - ue
+        g_h = np.zeros((*ps.shape, 2))
+        g_h[..., 1] = -me / h  # edge flow is proportional to its area L h
+        return _PlenumSolution(
+            ps=ps,
+            h=h,
+            pb=pb,
+            pc=pc,
+            mdot=me,
+            jac=jac,
+            g_h=g_h,
+            ratios=(pb / ps, pc / pb, pa / pc),
+        )
+
+    def _matrices(
+        self, sol: _PlenumSolution, ambient: Ambient
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """E diagonal (..., 2), w (..., 2) and a (2,) of the linearised volume dynamics."""
+        rt = R_AIR * ambient.temperature
+        a_b, a_c = self._areas()
+        e = np.empty((*sol.h.shape, 2))
+        e[..., 0] = self.body_volume / rt
+        e[..., 1] = self.plate_area * (self.cavity_depth + sol.h) / rt
+        w = np.zeros((*sol.h.shape, 2))
+        w[..., 1] = sol.pc * self.plate_area / rt
+        return e, w, np.array([a_b, a_c])
+
+    @staticmethod
+    def _solve2(m: NDArray[Any], v: NDArray[Any]) -> NDArray[Any]:
+        """Solve the 2 x 2 systems m x = v elementwise by the explicit inverse.
+
+        For m = G (statics) the determinant d1 (d2 - ue) + u2 ue is > 0 for the monotone
+        restrictions (d1, d2 <= 0 < u2, ue), so G is never singular.
+        """
+        det = m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
+        x0 = (m[..., 1, 1] * v[..., 0] - m[..., 0, 1] * v[..., 1]) / det
+        x1 = (m[..., 0, 0] * v[..., 1] - m[..., 1, 0] * v[..., 0]) / det
+        return np.stack([x0, x1], axis=-1)
+
+    def evaluate(self, p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient) -> CushionState:
+        """Lift, flow, stiffness, damping and validity indicators at (p_supply, gap).
+
+        Parameters
+        ----------
+        p_supply : array_like
+            Supply (stagnation) pressure p_s [Pa], absolute, > ambient pressure.
+        gap : array_like
+            Air gap h [m], > 0 (broadcast with ``p_supply``).
+        ambient : Ambient
+            Tube state (p_a, T).
+
+        Returns
+        -------
+        CushionState
+            ``pressures = {"body": p_b, "cavity": p_c}``; ``choked`` has keys ``inlet``,
+            ``lateral``, ``edge``; ``indicators`` has ``gap_ratio`` (h/r_b) and
+            ``pressure_time_constant`` [s].
+        """
+        ps, h = _inputs(p_supply, gap, ambient)
+        sol = self._solve(ps, h, ambient)
+        pa = ambient.pressure
+        a_b, a_c = self._areas()
+        lift = a_b * (sol.pb - pa) + a_c * (sol.pc - pa)
+
+        e, w, a = self._matrices(sol, ambient)
+        dp_dh = -self._solve2(sol.jac, sol.g_h)
+        stiffness = -(dp_dh @ a)
+        damping = -(self._solve2(sol.jac, w + e * dp_dh) @ a)
+
+        # Slowest pole of (sE - G): eigenvalues of E^-1 G (real, negative for this network).
+        m = sol.jac / e[..., :, None]
+        tr = m[..., 0, 0] + m[..., 1, 1]
+        det = m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0]
+        disc = np.sqrt(np.maximum(tr**2 - 4.0 * det, 0.0))
+        tau = -2.0 / (tr + disc)
+
+        r_bp, r_cb, r_ac = sol.ratios
+        edge_choked = r_ac < _X_CRIT
+        with np.errstate(invalid="ignore"):
+            mach_sub = np.sqrt(
+                2.0 / (GAMMA_AIR - 1.0) * np.expm1((GAMMA_AIR - 1.0) / GAMMA_AIR * np.log(1 / r_ac))
+            )
+        exit_mach = np.where(edge_choked, 1.0, mach_sub)
+        p_throat = np.maximum(pa, _X_CRIT * sol.pc)
+        knudsen = ambient.mean_free_path_at(p_throat) / h
+        reynolds = sol.mdot / (self.perimeter * ambient.viscosity)
+        return CushionState(
+            lift=lift,
+            mass_flow=sol.mdot,
+            stiffness=stiffness,
+            damping=damping,
+            pressures={"body": sol.pb, "cavity": sol.pc},
+            exit_mach=exit_mach,
+            knudsen=knudsen,
+            reynolds=reynolds,
+            choked={
+                "inlet": r_bp < _X_CRIT,
+                "lateral": r_cb < _X_CRIT,
+                "edge": edge_choked,
+            },
+            indicators={"gap_ratio": h / self.body_radius, "pressure_time_constant": tau},
+            rules=_PLENUM_RULES,
+        )
+
+    def dynamic_stiffness(
+        self, p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient, s: ArrayLike
+    ) -> ComplexArray:
+        """Dynamic stiffness K(s) [N/m] of the linearised volume dynamics, ``dF(s) = -K(s) dh(s)``.
+
+        ``K(s) = -a . (sE - G)^-1 (g_h - w s)`` (see the class docstring), valid to first order
+        in the gap amplitude at any frequency covered by the lumped (uniform-pressure) volumes,
+        i.e. below the acoustic modes of the plenum. ``K(0) = stiffness``,
+        ``dK/ds(0) = damping``; at ``s = i Omega``, ``Re K`` is the dynamic stiffness and
+        ``Im K / Omega`` the dynamic damping. ``s`` [1/s] broadcasts with p_supply and gap.
+        """
+        ps, h = _inputs(p_supply, gap, ambient)
+        s_arr = np.asarray(s, dtype=np.complex128)
+        if not np.all(np.isfinite(s_arr)):
+            raise ValueError("s must be finite")
+        sol = self._solve(ps, h, ambient)
+        e, w, a = self._matrices(sol, ambient)
+        shape = np.broadcast_shapes(ps.shape, s_arr.shape)
+        s_b = np.broadcast_to(s_arr, shape)[..., None]
+        e_b = np.broadcast_to(e, (*shape, 2))
+        m = -np.broadcast_to(sol.jac, (*shape, 2, 2)).astype(np.complex128)
+        m[..., 0, 0] += s_b[..., 0] * e_b[..., 0]
+        m[..., 1, 1] += s_b[..., 0] * e_b[..., 1]
+        rhs = np.broadcast_to(sol.g_h, (*shape, 2)) - np.broadcast_to(w, (*shape, 2)) * s_b
+        x = self._solve2(m, rhs)
+        return np.asarray(-(x @ a.astype(np.complex128)), dtype=np.complex128)
+
+    def max_lift(self, p_supply: ArrayLike, ambient: Ambient) -> FloatArray:
+        """Supremum of the lift over the gap [N]: ``(p_s - p_a) A_b`` (the limit h -> 0+).
+
+        As h -> 0 the edge conductance vanishes, so p_b, p_c -> p_s; the lift decreases
+        monotonically with h because both pressures do. Used to reject designs that cannot
+        levitate at a given supply pressure.
+        """
+        ps = _require_above("p_supply", p_supply, ambient.pressure, "the ambient pressure")
+        return np.asarray((ps - ambient.pressure) * self.footprint_area, dtype=np.float64)
+
+
+_PLENUM_RULES: tuple[ValidityRule, ...] = (
+    ValidityRule(
+        "knudsen", 0.0, 0.01, "rarefied edge leak: the continuum orifice law is questionable"
+    ),
+    ValidityRule(
+        "reynolds",
+        100.0,
+        math.inf,
+        "viscous edge leak: the inviscid orifice law ignores the friction in the gap",
+    ),
+    ValidityRule(
+        "gap_ratio",
+        0.0,
+        0.02,
+        "gap not << footprint radius: uniform plenum pressure and thin edge jet questionable",
+    ),
+    ValidityRule(
+        "damping",
+        0.0,
+        math.inf,
+        "negative damping (pneumatic hammer: the plenum volumes lag the leak); the estimate is "
+        "the low-frequency slope of K(s), valid well below 1/pressure_time_constant",
+    ),
+)
