@@ -282,6 +282,7 @@ def _result(design: Design, parts: Elements, q: np.ndarray, residual: np.ndarray
             {"pad": c.pad, "mass_flow_kg_s": float(st.mass_flow),
              "pressures_Pa": {k: float(v) for k, v in st.pressures.items()},
              "exit_mach": float(st.exit_mach), "knudsen": float(st.knudsen),
+             "indicators": {k: float(v) for k, v in st.indicators.items()},
              "damping_source": "design" if c.damping_override is not None else "model"}))
     for m, (_, gap, st, e) in zip(parts.magnets, states[n_c:], strict=True):
         km = float(st.stiffness)
