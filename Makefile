@@ -17,7 +17,7 @@ study: $(BIN)/.installed
 	$(BIN)/podsim study --out $(OUT)
 
 lint: $(BIN)/.installed
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/mypy
 
 test: lint

@@ -1,10 +1,38 @@
-"""podsim: levitation and vibration dynamics of hybrid-levitation hyperloop pods."""
+"""podsim: levitation and vibration dynamics of hybrid-levitation hyperloop pods.
 
+The public API, imported on first use (``import podsim`` itself stays cheap):
+
+- :func:`load` a preset or TOML file, :func:`size` an intent into a design,
+- :func:`sizing_report` of a design, :func:`solve_equilibrium` (static trim, linearised elements).
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
+from typing import Any
 
 try:
     __version__ = version("podsim")
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0+unknown"
 
-__all__ = ["__version__"]
+_API = {
+    "load": ("podsim.design.io", "load"),
+    "save": ("podsim.design.io", "save"),
+    "size": ("podsim.sizing", "size"),
+    "sizing_report": ("podsim.sizing", "report"),
+    "solve_equilibrium": ("podsim.equilibrium", "solve"),
+    "Design": ("podsim.design.schema", "Design"),
+    "Intent": ("podsim.design.intent", "Intent"),
+    "DesignError": ("podsim.errors", "DesignError"),
+}
+
+__all__ = ["__version__", *_API]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _API:
+        module, attr = _API[name]
+        return getattr(import_module(module), attr)
+    raise AttributeError(f"module 'podsim' has no attribute {name!r}")
