@@ -180,11 +180,23 @@ def size_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> No
 
 @app.command("equilibrium")
 @_friendly
-def equilibrium_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> None:
+def equilibrium_cmd(
+    design: DesignArg = DEFAULT_DESIGN,
+    as_json: JsonOpt = False,
+    speed: Annotated[str | None, typer.Option(
+        "--speed", help="Off-design speed, e.g. '100 km/h' (default: the design's).")] = None,
+) -> None:
     """Static equilibrium with the nonlinear force laws, and each element's linearisation."""
     from podsim.equilibrium import solve
+    from podsim.units import parse_quantity
 
     explicit, _ = load_explicit(design)
+    if speed is not None:
+        try:
+            value = parse_quantity(speed, "speed")
+        except ValueError as exc:
+            raise DesignError(Problem("--speed", speed, str(exc))) from None
+        explicit = explicit.replace({"operating.speed": value})
     eq = solve(explicit)
     data = eq.to_dict()
     if as_json:

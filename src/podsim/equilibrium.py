@@ -75,6 +75,7 @@ class Equilibrium:
     cushions: list[ElementResult]
     magnets: list[ElementResult]
     warnings: list[str]
+    settings: dict[str, float | int] = field(default_factory=dict)
 
     @property
     def weight(self) -> float:
@@ -121,6 +122,7 @@ class Equilibrium:
                 "force_over_weight": abs(self.residual[0]) / self.weight,
             },
             "iterations": self.iterations,
+            "settings": dict(self.settings),
             "pads": pads,
             "air_mass_flow_kg_s": flow,
             "air_budget_kg_s": 0.2,
@@ -247,7 +249,8 @@ def solve(design: Design, tol: float = 1e-12, max_iter: int = 60) -> Equilibrium
         residual, tangent, states = _balance(parts, q)
         for it in range(1, max_iter + 1):
             if np.all(np.abs(residual) <= tol * scale):
-                return _result(design, parts, q, residual, it - 1, states)
+                eq = _result(design, parts, q, residual, it - 1, states)
+                return dataclasses.replace(eq, settings={"tol": tol, "max_iter": max_iter})
             try:
                 step = np.linalg.solve(tangent, residual)
             except np.linalg.LinAlgError:

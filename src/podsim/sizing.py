@@ -21,9 +21,11 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
+from podsim import __version__
 from podsim.constants import G0
 from podsim.design.build import ambient, circuit, halbach, pad_model
 from podsim.design.intent import Intent
+from podsim.design.io import design_hash
 from podsim.design.schema import (
     Body,
     Cushion,
@@ -123,8 +125,8 @@ def size(intent: Intent) -> Design:
         "body.cg": "Sized: places the whole-pod CG where the intent puts it.",
     }
     description = (intent.description + "\n" if intent.description else "") + (
-        f"Sized by podsim from intent '{intent.name}'; "
-        "the intent's notes give each input's source.")
+        f"Sized by podsim {__version__} from intent '{intent.name}' (sha256 "
+        f"{design_hash(intent)}); the intent's notes give each input's source.")
     return Design(
         kind="design",
         name=intent.name,

@@ -96,3 +96,14 @@ def test_study_writes_its_files(tmp_path: Path) -> None:
     assert summary["design"]["name"] == "industrial-pod"
     assert len(summary["design"]["sha256"]) == 64
     assert summary["equilibrium"]["residual"]["force_over_weight"] < 1e-9
+
+
+def test_off_design_speed() -> None:
+    slow = json.loads(podsim("equilibrium", "--json", "--speed", "100 km/h").stdout)
+    fast = json.loads(podsim("equilibrium", "--json").stdout)
+    # Below cruise the arrays lift less (Post: v^2/(v^2 + v_t^2)), the cushions more.
+    assert slow["eds_force_N"] < fast["eds_force_N"]
+    assert slow["speed_m_s"] == pytest.approx(100 / 3.6)
+    res = podsim("equilibrium", "--speed", "3 kg")
+    assert res.returncode == 2
+    assert "--speed" in res.stderr

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from typing import Any
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from podsim.design import Intent, from_dict, to_dict
+from podsim.design import Design, Intent, from_dict, to_dict
 from podsim.errors import DesignError
 
 scalars = st.one_of(
@@ -37,19 +38,23 @@ def test_random_structures(data: Any) -> None:
     _load(data)
 
 
-@settings(max_examples=150, deadline=None, derandomize=True,
+@pytest.mark.parametrize("which", ["intent", "design"])
+@settings(max_examples=120, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data())
-def test_mutated_preset(intent: Intent, data: st.DataObject) -> None:
-    tree = to_dict(intent)
+def test_mutated_preset(intent: Intent, design: Design, which: str, data: st.DataObject) -> None:
+    tree = to_dict(intent if which == "intent" else design)
     # Walk to a random node and replace it with a random value.
     node: Any = tree
     for _ in range(data.draw(st.integers(1, 4))):
         if not isinstance(node, dict) or not node:
             break
         key = data.draw(st.sampled_from(sorted(node)))
-        if isinstance(node[key], dict) and data.draw(st.booleans()):
-            node = node[key]
+        child = node[key]
+        if isinstance(child, list) and child and data.draw(st.booleans()):
+            child = child[data.draw(st.integers(0, len(child) - 1))]
+        if isinstance(child, dict) and data.draw(st.booleans()):
+            node = child
             continue
         node[key] = data.draw(trees)
         break
