@@ -241,6 +241,13 @@ def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, li
 def solve(design: Design, tol: float = 1e-12, max_iter: int = 60) -> Equilibrium:
     """Static equilibrium of ``design`` at its operating speed (see the module docstring)."""
     parts = elements(design)
+    try:
+        return _newton(design, parts, tol, max_iter)
+    except FloatingPointError as exc:
+        raise SolverError(f"equilibrium: floating-point failure in a force law ({exc})") from None
+
+
+def _newton(design: Design, parts: Elements, tol: float, max_iter: int) -> Equilibrium:
     weight = parts.mass.mass * G0
     scale = np.array([weight, weight * design.body.envelope.length,
                       weight * design.body.envelope.length])

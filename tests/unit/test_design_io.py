@@ -175,3 +175,28 @@ def test_saved_file_is_plain_si_toml(design: Design, tmp_path: Path) -> None:
     data = tomllib.loads(path.read_text("utf-8"))
     assert data["kind"] == "design"
     assert isinstance(data["body"]["mass"], float)
+
+
+def test_supply_below_tube_pressure(design: Design) -> None:
+    data = to_dict(design)
+    data["pads"]["main"]["supply_pressure"] = "50 Pa"
+    with pytest.raises(DesignError, match="must exceed the tube pressure") as exc:
+        from_dict(data)
+    assert "pads.main.supply_pressure" in _fields(exc)
+
+
+def test_map_with_unusable_points(design: Design) -> None:
+    data = to_dict(design)
+    data["pads"]["main"] = {"type": "map", "radius": 0.6, "supply_pressure": 9000.0, "degree": 2,
+                            "damping": 1000.0, "points": [[9000.0, 1e-3, 1e4]] * 6}
+    with pytest.raises(DesignError) as exc:
+        from_dict(data)
+    assert "pads.main.points" in _fields(exc)
+
+
+def test_overlapping_arrays(intent: Intent) -> None:
+    data = to_dict(intent)
+    data["magnets"]["lateral_y"] = 0.1
+    with pytest.raises(DesignError, match="arrays overlap") as exc:
+        from_dict(data)
+    assert "magnets.lateral_y" in _fields(exc)

@@ -127,6 +127,13 @@ def _design_geometry(d: Design) -> list[Problem]:
                 Problem(f"magnets[{i}]", {"x": x, "y": m.y, "length": m.length},
                         "magnet array extends beyond the body outline")
             )
+    for i, a in enumerate(d.magnets):
+        for j in range(i):
+            b = d.magnets[j]
+            if a.module == b.module and abs(a.y - b.y) < (
+                    d.arrays[a.array].width + d.arrays[b.array].width) / 2:
+                out.append(Problem(f"magnets[{i}].y", a.y, f"overlaps magnets[{j}] of the same "
+                                                           "module"))
     for i, mod in enumerate(d.modules):
         if not 0.0 <= mod.z <= env.height:
             out.append(Problem(f"modules[{i}].z", mod.z, "link attachment must lie within the "
@@ -157,6 +164,10 @@ def _intent_geometry(it: Intent) -> list[Problem]:
                            f"the cushion grid ({2 * half_y:.4g} m wide) exceeds the body width "
                            f"{env.width} m"))
     mag = it.magnets
+    if mag.lateral_y < mag.array.width / 2:
+        out.append(Problem("magnets.lateral_y", mag.lateral_y,
+                           f"left and right arrays overlap: must be at least half the array "
+                           f"width ({mag.array.width / 2} m)"))
     for field, x in (("magnets.front_x", mag.front_x), ("magnets.rear_x", mag.rear_x)):
         if not _inside(env, x, mag.lateral_y, 0.0, mag.array.width / 2):
             out.append(Problem(field, x, "magnet module lies outside the body outline"))
@@ -189,22 +200,46 @@ def _has_path(data: Any, path: str) -> bool:
     return True
 
 
+def _pad_models(d: Design) -> tuple[dict[str, Any], list[Problem]]:
+    """Each pad's force law, or the rule its parameters break."""
+    from podsim.design.build import pad_model
+
+    models, out = {}, []
+    for name, pad in d.pads.items():
+        if pad.supply_pressure <= d.tube.pressure:
+            out.append(Problem(f"pads.{name}.supply_pressure", pad.supply_pressure,
+                               f"must exceed the tube pressure {d.tube.pressure} Pa"))
+            continue
+        try:
+            with np.errstate(all="ignore"):
+                models[name] = pad_model(pad, d.tube)
+        except (ValueError, ArithmeticError) as exc:
+            field = f"pads.{name}.points" if pad.type == "map" else f"pads.{name}"
+            out.append(Problem(field, "<table>" if pad.type == "map" else pad.type, str(exc)))
+    return models, out
+
+
 def _design_levitation(d: Design) -> list[Problem]:
     """The largest lift the cushions and arrays can give at any gap must exceed the weight."""
-    from podsim.design.build import ambient, circuit, halbach, pad_model
+    from podsim.design.build import ambient, circuit, halbach
     from podsim.forces import inductrack
 
-    with np.errstate(all="ignore"):
-        amb = ambient(d.tube)
-        lift = 0.0
-        for c in d.cushions:
-            pad = d.pads[c.pad]
-            lift += float(pad_model(pad, d.tube).max_lift(pad.supply_pressure, amb))
-        if d.track is not None:
-            for m in d.magnets:
-                spec = d.arrays[m.array]
-                lift += float(inductrack.lift(halbach(spec), circuit(d.track, spec), m.length,
-                                              _TOUCH_GAP, d.operating.speed))
+    models, out = _pad_models(d)
+    if out:
+        return out
+    try:
+        with np.errstate(all="ignore"):
+            amb = ambient(d.tube)
+            lift = 0.0
+            for c in d.cushions:
+                lift += float(models[c.pad].max_lift(d.pads[c.pad].supply_pressure, amb))
+            if d.track is not None:
+                for m in d.magnets:
+                    spec = d.arrays[m.array]
+                    lift += float(inductrack.lift(halbach(spec), circuit(d.track, spec),
+                                                  m.length, _TOUCH_GAP, d.operating.speed))
+    except (ValueError, ArithmeticError) as exc:
+        return [Problem("pads", "<design>", f"force laws cannot be evaluated: {exc}")]
     weight = d.total_mass * G0
     if not math.isfinite(lift) or lift <= weight:
         return [Problem("pads", {k: p.supply_pressure for k, p in d.pads.items()},
@@ -217,9 +252,15 @@ def _intent_levitation(it: Intent) -> list[Problem]:
     from podsim.design.build import ambient, pad_model
 
     lay = it.cushions
-    with np.errstate(all="ignore"):
-        per = float(pad_model(lay.pad, it.tube).max_lift(lay.max_supply_pressure,
-                                                         ambient(it.tube)))
+    if lay.max_supply_pressure <= it.tube.pressure:
+        return [Problem("cushions.max_supply_pressure", lay.max_supply_pressure,
+                        f"must exceed the tube pressure {it.tube.pressure} Pa")]
+    try:
+        with np.errstate(all="ignore"):
+            per = float(pad_model(lay.pad, it.tube).max_lift(lay.max_supply_pressure,
+                                                             ambient(it.tube)))
+    except (ValueError, ArithmeticError) as exc:
+        return [Problem("cushions.pad", lay.pad.type, f"force law cannot be evaluated: {exc}")]
     need = it.vehicle.mass * G0 * (1.0 - it.magnets.eds_share)
     if not math.isfinite(per) or per * lay.count <= need:
         return [Problem("cushions.max_supply_pressure", lay.max_supply_pressure,
