@@ -31,7 +31,8 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
         status.update(f"[1/{len(steps)}] {steps[0]}")
         explicit, intent = load_explicit(design)
         status.update(f"[2/{len(steps)}] {steps[1]}")
-        sizing = report(explicit, intent).to_dict()
+        rep = report(explicit, intent)
+        sizing = rep.to_dict()
         status.update(f"[3/{len(steps)}] {steps[2]}")
         eq = solve(explicit).to_dict()
         summary = {
@@ -45,7 +46,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
         files = {
             "design.toml": dumps(explicit),
             "summary.json": json.dumps(_jsonable(summary), indent=2) + "\n",
-            "report.md": _markdown(summary),
+            "report.md": _markdown(summary, rep.rows),
         }
         _write_all(out_dir, files)
     con.print(f"study of '{explicit.name}' written to {out_dir}/ "
@@ -68,7 +69,7 @@ def _write_all(out_dir: Path, files: dict[str, str]) -> None:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _markdown(summary: dict[str, Any]) -> str:
+def _markdown(summary: dict[str, Any], rows: list[Any]) -> str:
     s, e = summary["sizing"], summary["equilibrium"]
     lines = [
         f"# podsim study: {summary['design']['name']}",
@@ -77,13 +78,11 @@ def _markdown(summary: dict[str, Any]) -> str:
         "",
         "## Sizing",
         "",
-        "| quantity | value |",
-        "|---|---|",
+        "| quantity | value | unit |",
+        "|---|---|---|",
     ]
-    for key, value in s.items():
-        if key in ("podsim_version", "design", "warnings"):
-            continue
-        lines.append(f"| {key} | {_cell(value)} |")
+    for row in rows:
+        lines.append(f"| {row.label.strip()} | {_cell(row.value)} | {row.unit} |")
     lines += [
         "",
         "## Static equilibrium",
