@@ -194,9 +194,11 @@ def equilibrium_cmd(
     if speed is not None:
         try:
             value = parse_quantity(speed, "speed")
-        except ValueError as exc:
-            raise DesignError(Problem("--speed", speed, str(exc))) from None
-        explicit = explicit.replace({"operating.speed": value})
+            explicit = explicit.replace({"operating.speed": value})
+        except ValueError as exc:  # DesignError is a ValueError too
+            rule = "; ".join(p.rule for p in exc.problems) if isinstance(exc, DesignError) \
+                else str(exc)
+            raise DesignError(Problem("--speed", speed, rule)) from None
     eq = solve(explicit)
     data = eq.to_dict()
     if as_json:

@@ -37,7 +37,11 @@ _MIN_GAP = 1e-7  # [m] a gap below this is a touchdown
 
 @dataclass(frozen=True)
 class ElementResult:
-    """One element at the equilibrium: position from the CG, gap, force and linearisation."""
+    """One element at the equilibrium: position from the CG, gap, force and linearisation.
+
+    For a magnet array ``force`` is the EDS lift on the array; its link passes
+    ``force - array weight`` (``extra["link_force_N"]``) to the body.
+    """
 
     name: str
     kind: str  # "cushion" | "magnet"
@@ -252,7 +256,7 @@ def _newton(design: Design, parts: Elements, tol: float, max_iter: int) -> Equil
     scale = np.array([weight, weight * design.body.envelope.length,
                       weight * design.body.envelope.length])
     q = np.zeros(3)
-    with np.errstate(all="raise"):
+    with np.errstate(all="raise", under="ignore"):  # underflow of exp(-2ky) is harmless
         residual, tangent, states = _balance(parts, q)
         for it in range(1, max_iter + 1):
             if np.all(np.abs(residual) <= tol * scale):
@@ -299,6 +303,7 @@ def _result(design: Design, parts: Elements, q: np.ndarray, residual: np.ndarray
         magnets.append(ElementResult(
             m.name, "magnet", m.x, m.y, gap, float(st.lift), km, float(st.damping),
             {"module": m.module, "link_deflection_m": e, "drag_N": float(st.drag),
+             "link_force_N": float(st.lift) - m.mass * G0,
              "series_stiffness_N_per_m": km * m.link_stiffness / (km + m.link_stiffness),
              "transition_speed_m_s": float(st.transition_speed),
              "lift_to_drag": float(st.lift_to_drag)}))

@@ -40,12 +40,19 @@ def body_inertia(design: Design) -> np.ndarray:
     return box_inertia(b.mass, b.envelope)
 
 
+def module_y(design: Design, module: str) -> float:
+    """Lateral position of a module's mass: the mean y of its arrays."""
+    ys = [g.y for g in design.magnets if g.module == module]
+    return float(np.mean(ys)) if ys else 0.0
+
+
 def mass_properties(design: Design) -> MassProperties:
-    """Combine the body with the modules, each a point mass at its link attachment (x, 0, z)."""
+    """Combine the body with the modules, each a point mass at its link attachment
+    (x, mean y of its arrays, z)."""
     b = design.body
     body_cg = np.array([b.cg.x, b.cg.y, b.cg.z])
     masses = [b.mass] + [m.mass for m in design.modules]
-    points = [body_cg] + [np.array([m.x, 0.0, m.z]) for m in design.modules]
+    points = [body_cg] + [np.array([m.x, module_y(design, m.name), m.z]) for m in design.modules]
     total = float(sum(masses))
     cg = sum(mi * pi for mi, pi in zip(masses, points, strict=True)) / total
     own = [body_inertia(design)] + [np.zeros(3) for _ in design.modules]

@@ -24,6 +24,7 @@ from scipy.optimize import brentq
 from podsim import __version__
 from podsim.constants import G0
 from podsim.design.build import ambient, circuit, halbach, pad_model
+from podsim.design.checks import check
 from podsim.design.intent import Intent
 from podsim.design.io import design_hash
 from podsim.design.schema import (
@@ -74,6 +75,7 @@ def size(intent: Intent) -> Design:
                                   f"more than the pod ({v.mass:.6g} kg)"))
 
     cg = np.array([v.cg_x, v.cg_y, v.cg_z])
+    # Arrays at +-lateral_y: each module's mass sits on the centreline (massprops.module_y).
     module_pts = [np.array([mag.front_x, 0.0, mag.attach_z]),
                   np.array([mag.rear_x, 0.0, mag.attach_z])]
     body_cg = (v.mass * cg - module_mass * (module_pts[0] + module_pts[1])) / body_mass
@@ -127,7 +129,7 @@ def size(intent: Intent) -> Design:
     description = (intent.description + "\n" if intent.description else "") + (
         f"Sized by podsim {__version__} from intent '{intent.name}' (sha256 "
         f"{design_hash(intent)}); the intent's notes give each input's source.")
-    return Design(
+    design = Design(
         kind="design",
         name=intent.name,
         description=description,
@@ -144,6 +146,10 @@ def size(intent: Intent) -> Design:
         magnets=magnets,
         drive=intent.drive,
     )
+    problems = check(design)
+    if problems:  # e.g. sized arrays longer than the room the intent leaves them
+        raise DesignError(problems, f"sized from intent '{intent.name}'")
+    return design
 
 
 def _body_inertia(intent: Intent, body_mass: float, body_cg: np.ndarray, module_mass: float,

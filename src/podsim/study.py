@@ -17,6 +17,7 @@ from typing import Any
 from rich.console import Console
 
 from podsim import __version__
+from podsim.errors import DesignError, Problem
 
 
 def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
@@ -57,14 +58,21 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
 def _write_all(out_dir: Path, files: dict[str, str]) -> None:
     """Write into a fresh temporary folder, then move the files into place."""
     out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=".podsim-", dir=out_dir.parent))
+    if out_dir.exists() and not out_dir.is_dir():
+        raise DesignError(Problem("--out", str(out_dir), "exists and is not a folder"))
+    try:
+        out_dir.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=".podsim-", dir=out_dir.parent))
+    except OSError as exc:
+        raise DesignError(Problem("--out", str(out_dir), f"cannot be written: {exc}")) from None
     try:
         for name, text in files.items():
             (tmp / name).write_text(text, encoding="utf-8")
         out_dir.mkdir(exist_ok=True)
         for name in files:
             os.replace(tmp / name, out_dir / name)
+    except OSError as exc:
+        raise DesignError(Problem("--out", str(out_dir), f"cannot be written: {exc}")) from None
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

@@ -107,3 +107,16 @@ def test_off_design_speed() -> None:
     res = podsim("equilibrium", "--speed", "3 kg")
     assert res.returncode == 2
     assert "--speed" in res.stderr
+
+
+def test_unwritable_outputs_exit_2(tmp_path: Path) -> None:
+    res = podsim("design", "size", "industrial-pod", "-o", str(tmp_path / "no" / "x.toml"))
+    assert res.returncode == 2
+    assert "cannot be written" in res.stderr
+    afile = tmp_path / "afile"
+    afile.write_text("keep me", encoding="utf-8")
+    res = podsim("study", "--out", str(afile))
+    assert res.returncode == 2
+    assert "not a folder" in res.stderr
+    assert afile.read_text(encoding="utf-8") == "keep me"
+    assert "Traceback" not in res.stderr

@@ -136,6 +136,15 @@ def test_design_that_cannot_levitate_at_any_gap(design: Design) -> None:
     assert "pads" in _fields(exc)
 
 
+def test_arrays_far_from_their_track_do_not_hide_a_touchdown(design: Design) -> None:
+    """Regression: the arrays' lift at a 1 um gap once counted although the cushions touch
+    down while the arrays are still ~13 mm above the track."""
+    data = to_dict(design)
+    data["pads"]["main"]["supply_pressure"] = 200.0
+    with pytest.raises(DesignError, match="cannot levitate at any gap"):
+        from_dict(data)
+
+
 def test_dangling_references(design: Design) -> None:
     data = to_dict(design)
     data["cushions"][3]["pad"] = "nope"
@@ -163,10 +172,41 @@ def test_bad_toml_and_missing_file(tmp_path: Path) -> None:
 
 def test_failed_save_leaves_no_file(design: Design, tmp_path: Path) -> None:
     target = tmp_path / "missing-dir" / "pod.toml"
-    with pytest.raises(FileNotFoundError):
+    with pytest.raises(DesignError, match="cannot be written") as exc:
         save(design, target)
+    assert "output" in _fields(exc)
     assert not target.exists()
     assert list(tmp_path.iterdir()) == []
+    with pytest.raises(DesignError, match="cannot be written"):
+        save(design, tmp_path)  # a folder, not a file
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_pad_named_like_a_pad_type_keeps_its_name(design: Design) -> None:
+    data = to_dict(design)
+    data["pads"] = {"plenum": {**data["pads"]["main"], "body_radius": -0.6}}
+    for c in data["cushions"]:
+        c["pad"] = "plenum"
+    with pytest.raises(DesignError) as exc:
+        from_dict(data)
+    assert "pads.plenum.body_radius" in _fields(exc)
+
+
+@pytest.mark.parametrize(("key", "value"), [("cg_x", "13 m"), ("cg_y", "2 m"), ("cg_z", "2.5 m")])
+def test_cg_problems_name_their_coordinate(intent: Intent, key: str, value: str) -> None:
+    data = to_dict(intent)
+    data["vehicle"][key] = value
+    with pytest.raises(DesignError) as exc:
+        from_dict(data)
+    assert _fields(exc) == [f"vehicle.{key}"]
+
+
+def test_integers_are_not_read_from_strings(intent: Intent) -> None:
+    data = to_dict(intent)
+    data["cushions"]["count"] = "20"
+    with pytest.raises(DesignError) as exc:
+        from_dict(data)
+    assert "cushions.count" in _fields(exc)
 
 
 def test_saved_file_is_plain_si_toml(design: Design, tmp_path: Path) -> None:

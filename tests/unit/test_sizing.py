@@ -16,6 +16,21 @@ from podsim.massprops import mass_properties
 from podsim.sizing import cushions_needed, report, size
 
 
+def test_sized_design_obeys_the_design_rules(design: Design) -> None:
+    from podsim.design.checks import check
+
+    assert check(design) == []
+
+
+def test_sizing_refuses_arrays_beyond_the_outline(intent: Intent) -> None:
+    data = to_dict(intent)
+    data["magnets"]["front_x"] = "11.5 m"  # the 1.44 m arrays would reach 12.2 m > 12 m
+    bad = from_dict(data)
+    assert isinstance(bad, Intent)
+    with pytest.raises(DesignError, match="beyond the body outline"):
+        size(bad)
+
+
 def test_mass_and_cg_are_the_intents(intent: Intent, design: Design) -> None:
     mp = mass_properties(design)
     v = intent.vehicle

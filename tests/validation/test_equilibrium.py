@@ -73,8 +73,10 @@ def test_independent_solver_agrees(eq: Equilibrium) -> None:
 
     sol = root(residual, np.zeros(3), method="hybr", options={"xtol": 1e-13})
     assert sol.success
-    # Agreement to 1e-9 m / rad: both solves converge far below that.
-    np.testing.assert_allclose(sol.x, [eq.heave, eq.pitch, eq.roll], atol=1e-9)
+    # Both solves converge to ~1e-13 of the displacements; 1e-7 relative leaves room for the
+    # finite-difference Jacobian of hybr. Roll is zero by symmetry (round-off only).
+    np.testing.assert_allclose(sol.x[:2], [eq.heave, eq.pitch], rtol=1e-7)
+    assert abs(sol.x[2]) < 1e-12
 
 
 def test_moving_the_cg_forward_sinks_the_nose(design: Design, eq: Equilibrium) -> None:
@@ -93,3 +95,16 @@ def test_moving_the_cg_forward_sinks_the_nose(design: Design, eq: Equilibrium) -
 def test_default_design_is_nose_heavy_as_intended(eq: Equilibrium) -> None:
     # MODEL.md §11: CG ahead of the cushion centroid -> the nose sits lower than the tail.
     assert eq.pitch > 0
+
+
+def test_soft_links_with_far_arrays_converge(design: Design) -> None:
+    """Regression: exp(-2ky) underflowed harmlessly in the link-deflection bracket of soft links
+    and was treated as a floating-point error."""
+    data_changes: dict[str, object] = {"pads.main.supply_pressure": 11.5e3}
+    for i in range(len(design.modules)):
+        data_changes[f"modules[{i}].links.vertical_stiffness"] = 4e4
+    for i in range(len(design.magnets)):
+        data_changes[f"magnets[{i}].gap"] = 1e-3
+    soft = solve(design.replace(data_changes))
+    assert abs(sum(e.force for e in soft.elements) - soft.weight) <= 1e-9 * soft.weight
+    assert all(m.gap > 0.03 for m in soft.magnets)  # the soft links let the arrays hang low

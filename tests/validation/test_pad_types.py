@@ -15,8 +15,10 @@ from podsim.sizing import report, size
 
 def _balanced(design: Design) -> None:
     eq = solve(design)
-    total = sum(e.force for e in eq.elements)
-    assert total == pytest.approx(eq.weight, rel=1e-9)
+    w, length = eq.weight, design.body.envelope.length
+    assert abs(sum(e.force for e in eq.elements) - w) <= 1e-9 * w
+    assert abs(sum(-e.x * e.force for e in eq.elements)) <= 1e-9 * w * length
+    assert abs(sum(e.y * e.force for e in eq.elements)) <= 1e-9 * w * length
 
 
 def test_thin_film_pod_sizes_and_balances(intent: Intent) -> None:

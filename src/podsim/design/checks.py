@@ -75,13 +75,18 @@ def _inside(env: Envelope, x: float, y: float, half_x: float, half_y: float) -> 
     return abs(x) + half_x <= env.length / 2 + eps and abs(y) + half_y <= env.width / 2 + eps
 
 
-def _cg_problems(env: Envelope, x: float, y: float, z: float, field: str) -> list[Problem]:
+def _cg_problems(env: Envelope, x: float, y: float, z: float, fields: tuple[str, str, str]
+                 ) -> list[Problem]:
     out = []
-    if not _inside(env, x, y, 0.0, 0.0):
-        out.append(Problem(field, [x, y], "centre of gravity must lie within the body outline"))
+    if abs(x) > env.length / 2:
+        out.append(Problem(fields[0], x, f"CG must lie within the body length "
+                                         f"(|x| <= {env.length / 2} m)"))
+    if abs(y) > env.width / 2:
+        out.append(Problem(fields[1], y, f"CG must lie within the body width "
+                                         f"(|y| <= {env.width / 2} m)"))
     if not 0.0 < z < env.height:
-        out.append(Problem(field, z, f"CG height must lie within 0 and the envelope height "
-                                     f"{env.height} m"))
+        out.append(Problem(fields[2], z, f"CG height must lie within 0 and the envelope height "
+                                         f"{env.height} m"))
     return out
 
 
@@ -115,7 +120,8 @@ def _circles(
 
 def _design_geometry(d: Design) -> list[Problem]:
     env = d.body.envelope
-    out = _cg_problems(env, d.body.cg.x, d.body.cg.y, d.body.cg.z, "body.cg")
+    out = _cg_problems(env, d.body.cg.x, d.body.cg.y, d.body.cg.z,
+                       ("body.cg.x", "body.cg.y", "body.cg.z"))
     radii = [d.pads[c.pad].footprint_radius for c in d.cushions]
     out += _circles(env, [c.x for c in d.cushions], [c.y for c in d.cushions], radii, "cushions")
     modules = {m.name: m for m in d.modules}
@@ -143,7 +149,8 @@ def _design_geometry(d: Design) -> list[Problem]:
 
 def _intent_geometry(it: Intent) -> list[Problem]:
     env = it.vehicle.envelope
-    out = _cg_problems(env, it.vehicle.cg_x, it.vehicle.cg_y, it.vehicle.cg_z, "vehicle.cg_x")
+    out = _cg_problems(env, it.vehicle.cg_x, it.vehicle.cg_y, it.vehicle.cg_z,
+                       ("vehicle.cg_x", "vehicle.cg_y", "vehicle.cg_z"))
     lay = it.cushions
     r = lay.pad.footprint_radius
     per_row = lay.count // lay.rows
@@ -164,6 +171,10 @@ def _intent_geometry(it: Intent) -> list[Problem]:
                            f"the cushion grid ({2 * half_y:.4g} m wide) exceeds the body width "
                            f"{env.width} m"))
     mag = it.magnets
+    if not 0.0 <= mag.attach_z <= env.height:
+        out.append(Problem("magnets.attach_z", mag.attach_z,
+                           f"link attachment must lie within 0 and the envelope height "
+                           f"{env.height} m"))
     if mag.lateral_y < mag.array.width / 2:
         out.append(Problem("magnets.lateral_y", mag.lateral_y,
                            f"left and right arrays overlap: must be at least half the array "
@@ -220,31 +231,41 @@ def _pad_models(d: Design) -> tuple[dict[str, Any], list[Problem]]:
 
 
 def _design_levitation(d: Design) -> list[Problem]:
-    """The largest lift the cushions and arrays can give at any gap must exceed the weight."""
-    from podsim.design.build import ambient, circuit, halbach
+    """Can the pod carry its weight at all? The rigid pod is lowered until its lowest cushion
+    is at the smallest gap the models cover (``GAP_RANGE[0]``); the total lift there (cushions
+    at their gaps, arrays on their loaded links) is the largest heave alone can give, since every
+    lift falls with the gap. Less than the weight: no equilibrium exists."""
+    from podsim.elements import elements
+    from podsim.equilibrium import array_static
+    from podsim.errors import SolverError
     from podsim.forces import inductrack
+    from podsim.forces.cushion import GAP_RANGE
 
-    models, out = _pad_models(d)
+    _, out = _pad_models(d)
     if out:
         return out
     try:
         with np.errstate(all="ignore"):
-            amb = ambient(d.tube)
+            parts = elements(d)
+            z = GAP_RANGE[0] - min(c.ref_gap for c in parts.cushions)
             lift = 0.0
-            for c in d.cushions:
-                lift += float(models[c.pad].max_lift(d.pads[c.pad].supply_pressure, amb))
-            if d.track is not None:
-                for m in d.magnets:
-                    spec = d.arrays[m.array]
-                    lift += float(inductrack.lift(halbach(spec), circuit(d.track, spec),
-                                                  m.length, _TOUCH_GAP, d.operating.speed))
+            for c in parts.cushions:
+                lift += float(c.model.evaluate(c.supply_pressure, c.ref_gap + z,
+                                               parts.ambient).lift)
+            for m in parts.magnets:
+                try:
+                    lift += float(array_static(m, z, parts.speed)[1].lift)
+                except SolverError:  # the array would touch first: bound by its largest lift
+                    lift += float(inductrack.lift(m.array, m.circuit, m.length, _TOUCH_GAP,
+                                                  parts.speed))
     except (ValueError, ArithmeticError) as exc:
         return [Problem("pads", "<design>", f"force laws cannot be evaluated: {exc}")]
     weight = d.total_mass * G0
     if not math.isfinite(lift) or lift <= weight:
         return [Problem("pads", {k: p.supply_pressure for k, p in d.pads.items()},
-                        f"the design cannot levitate at any gap: the largest lift of all cushions "
-                        f"and arrays is {lift:.6g} N, the weight {weight:.6g} N")]
+                        f"the design cannot levitate at any gap: lowered until a cushion gap is "
+                        f"{GAP_RANGE[0]:g} m it lifts {lift:.6g} N, less than its weight "
+                        f"{weight:.6g} N (raise the supply pressure or the speed)")]
     return []
 
 

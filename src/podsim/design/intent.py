@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from annotated_types import Gt, Le, Lt
-from pydantic import Field, model_validator
+from pydantic import Field, StrictInt, model_validator
 
 from podsim.design.quantities import (
     Length,
@@ -48,8 +48,8 @@ class Vehicle(Strict):
 class CushionLayout(Strict):
     """A rows x per-row grid of identical cushions centred under the body."""
 
-    count: Annotated[int, Gt(0), Le(400)]
-    rows: Annotated[int, Gt(0), Le(20)]
+    count: Annotated[StrictInt, Gt(0), Le(400)]
+    rows: Annotated[StrictInt, Gt(0), Le(20)]
     pitch: PosLength
     row_spacing: NonNegLength
     nominal_gap: PosLength

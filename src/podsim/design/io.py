@@ -37,8 +37,8 @@ def _path(loc: tuple[Any, ...]) -> str:
     for i, part in enumerate(loc):
         if isinstance(part, int):
             out += f"[{part}]"
-        elif part in _TAGS and i > 0:
-            continue  # pydantic adds the discriminator value to the location
+        elif part in _TAGS and ((i == 2 and loc[0] == "pads") or (i > 0 and loc[i - 1] == "pad")):
+            continue  # pydantic adds the discriminator value after the union's own key
         elif isinstance(part, str) and part.startswith("function-"):
             continue
         else:
@@ -152,11 +152,17 @@ def save(obj: Design | Intent, path: str | os.PathLike[str]) -> None:
     """Write atomically: a failed write leaves no partial file behind."""
     target = Path(path)
     text = dumps(obj)
-    fd, tmp = tempfile.mkstemp(dir=target.parent or Path("."), suffix=".tmp")
+    try:
+        fd, tmp = tempfile.mkstemp(dir=target.parent, suffix=".tmp")
+    except OSError as exc:
+        raise DesignError(Problem("output", str(target), f"cannot be written: {exc}")) from None
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
         os.replace(tmp, target)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise DesignError(Problem("output", str(target), f"cannot be written: {exc}")) from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

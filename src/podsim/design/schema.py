@@ -13,7 +13,7 @@ from __future__ import annotations
 from typing import Annotated, Literal
 
 from annotated_types import Ge, Le
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, model_validator
 
 from podsim.design.quantities import (
     Coefficient,
@@ -130,7 +130,7 @@ class ThinFilmGeometry(Strict):
     restrictor_diameter: NonNegLength
     restrictor_length: NonNegLength
     discharge: Coefficient
-    slip: bool
+    slip: StrictBool
     damping: NonNegDamping | None = None
 
     @model_validator(mode="after")
@@ -160,7 +160,7 @@ class MapGeometry(Strict):
     radius: PosLength
     #: Rows of [supply pressure Pa (absolute), gap m, lift N].
     points: list[Annotated[list[float], Field(min_length=3, max_length=3)]] = Field(min_length=6)
-    degree: Annotated[int, Ge(1), Le(4)]
+    degree: Annotated[StrictInt, Ge(1), Le(4)]
     #: A map carries no volume information, so its damping must be stated [N s/m].
     damping: NonNegDamping
 
@@ -227,7 +227,7 @@ class Track(Strict):
 class HalbachArraySpec(Strict):
     remanence: PosFluxDensity
     thickness: PosLength
-    segments: Annotated[int, Ge(2), Le(64)]
+    segments: Annotated[StrictInt, Ge(2), Le(64)]
     wavelength: PosLength
     width: PosLength
     density: PosDensity
