@@ -120,3 +120,13 @@ def test_unwritable_outputs_exit_2(tmp_path: Path) -> None:
     assert "not a folder" in res.stderr
     assert afile.read_text(encoding="utf-8") == "keep me"
     assert "Traceback" not in res.stderr
+
+
+def test_presets_are_listed_and_valid() -> None:
+    names = podsim("design", "list").stdout.split()
+    assert {"industrial-pod", "asymmetric-pod"} <= set(names)
+    for name in names:
+        res = podsim("design", "validate", name)
+        assert res.returncode == 0, res.stderr
+    res = podsim("size", "asymmetric-pod", "--json")
+    assert res.returncode == 0, res.stderr

@@ -108,3 +108,23 @@ def test_soft_links_with_far_arrays_converge(design: Design) -> None:
     soft = solve(design.replace(data_changes))
     assert abs(sum(e.force for e in soft.elements) - soft.weight) <= 1e-9 * soft.weight
     assert all(m.gap > 0.03 for m in soft.magnets)  # the soft links let the arrays hang low
+
+
+def test_asymmetric_preset_balances_and_rolls_to_the_heavy_side() -> None:
+    from podsim.design import load
+
+    asym = load("asymmetric-pod")
+    assert isinstance(asym, Design)
+    eq = solve(asym)
+    f, my, mx = _resultants(eq.to_dict())
+    w, length = eq.weight, asym.body.envelope.length
+    assert abs(f - w) <= 1e-9 * w
+    assert abs(my) <= 1e-9 * w * length and abs(mx) <= 1e-9 * w * length
+    # CG 12 mm to the left (+y): the left side sinks, i.e. roll < 0 (+ is right side down).
+    assert eq.roll < 0
+    left = [c.gap for c in eq.cushions if c.y > 0]
+    right = [c.gap for c in eq.cushions if c.y < 0]
+    assert max(left) < max(right) and min(left) < min(right)
+    # and the mirror image rolls the other way by the same amount
+    mirror = asym.replace({"body.cg.y": -asym.body.cg.y})
+    assert solve(mirror).roll == pytest.approx(-eq.roll, rel=1e-6)
