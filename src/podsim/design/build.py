@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+from typing import Any
+
 import numpy as np
 
 from podsim.design.schema import (
-    Design,
     HalbachArraySpec,
     MapGeometry,
     PlenumGeometry,
@@ -25,30 +27,18 @@ def ambient(tube: Tube) -> Ambient:
     return Ambient(pressure=tube.pressure, temperature=tube.temperature)
 
 
+def _kwargs(spec: Any, law: type) -> dict[str, Any]:
+    """The spec's values for the force law's own fields (same names in both layers)."""
+    names = {f.name for f in dataclasses.fields(law)}
+    return {k: v for k, v in spec.model_dump().items() if k in names}
+
+
 def pad_model(pad: PlenumGeometry | ThinFilmGeometry | MapGeometry, tube: Tube) -> PadModel:
     """The force law of a pad spec (supply pressure is an argument of its evaluation)."""
     if isinstance(pad, PlenumGeometry):
-        return PlenumCushion(
-            body_radius=pad.body_radius,
-            plate_radius=pad.plate_radius,
-            lateral_gap=pad.lateral_gap,
-            inlet_diameter=pad.inlet_diameter,
-            inlet_discharge=pad.inlet_discharge,
-            lateral_discharge=pad.lateral_discharge,
-            edge_discharge=pad.edge_discharge,
-            body_depth=pad.body_depth,
-            cavity_depth=pad.cavity_depth,
-        )
+        return PlenumCushion(**_kwargs(pad, PlenumCushion))
     if isinstance(pad, ThinFilmGeometry):
-        return ThinFilmPad(
-            radius=pad.radius,
-            recess_radius=pad.recess_radius,
-            restrictor=pad.restrictor,
-            restrictor_diameter=pad.restrictor_diameter,
-            restrictor_length=pad.restrictor_length,
-            discharge=pad.discharge,
-            slip=pad.slip,
-        )
+        return ThinFilmPad(**_kwargs(pad, ThinFilmPad))
     table = np.asarray(pad.points, dtype=float)
     return CushionMap.fit(
         table[:, 0], table[:, 1], table[:, 2], ambient_pressure=tube.pressure, degree=pad.degree
@@ -56,13 +46,7 @@ def pad_model(pad: PlenumGeometry | ThinFilmGeometry | MapGeometry, tube: Tube) 
 
 
 def halbach(spec: HalbachArraySpec) -> HalbachArray:
-    return HalbachArray(
-        remanence=spec.remanence,
-        thickness=spec.thickness,
-        segments=spec.segments,
-        wavelength=spec.wavelength,
-        width=spec.width,
-    )
+    return HalbachArray(**_kwargs(spec, HalbachArray))
 
 
 def circuit(track: Track, spec: HalbachArraySpec) -> Circuit:
@@ -70,15 +54,5 @@ def circuit(track: Track, spec: HalbachArraySpec) -> Circuit:
     if track.resistance is not None and track.inductance is not None:
         return Circuit(resistance=track.resistance, inductance=track.inductance, pitch=track.pitch)
     assert track.conductor_area is not None and track.resistivity is not None
-    ladder = LadderTrack(
-        pitch=track.pitch,
-        conductor_area=track.conductor_area,
-        resistivity=track.resistivity,
-        added_inductance=track.added_inductance,
-        inductance_convention=track.inductance_convention,
-    )
-    return ladder.circuit(halbach(spec))
+    return LadderTrack(**_kwargs(track, LadderTrack)).circuit(halbach(spec))
 
-
-def pad_damping_override(design: Design, pad_name: str) -> float | None:
-    return design.pads[pad_name].damping
