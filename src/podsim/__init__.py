@@ -3,7 +3,9 @@
 The public API, imported on first use (``import podsim`` itself stays cheap):
 
 - :func:`load` a preset or TOML file, :func:`size` an intent into a design,
-- :func:`sizing_report` of a design, :func:`solve_equilibrium` (static trim, linearised elements).
+- :func:`sizing_report` of a design, :func:`solve_equilibrium` (static trim, linearised elements),
+- :func:`linear_model` (a "3dof", "4dof" or "7dof" view with M, C, K, b and labels) and its
+  :func:`modes`.
 """
 
 from __future__ import annotations
@@ -23,6 +25,9 @@ _API = {
     "size": ("podsim.sizing", "size"),
     "sizing_report": ("podsim.sizing", "report"),
     "solve_equilibrium": ("podsim.equilibrium", "solve"),
+    "linear_model": ("podsim.models.views", "build"),
+    "modes": ("podsim.analysis.modal", "modes"),
+    "LinearModel": ("podsim.models.linear", "LinearModel"),
     "Design": ("podsim.design.schema", "Design"),
     "Intent": ("podsim.design.intent", "Intent"),
     "DesignError": ("podsim.errors", "DesignError"),

@@ -178,33 +178,89 @@ def size_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> No
         out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
 
 
+def _at_speed(explicit: Any, speed: str | None) -> Any:
+    """The design at an off-design speed given on the command line."""
+    from podsim.units import parse_quantity
+
+    if speed is None:
+        return explicit
+    try:
+        return explicit.replace({"operating.speed": parse_quantity(speed, "speed")})
+    except ValueError as exc:  # DesignError is a ValueError too
+        rule = "; ".join(p.rule for p in exc.problems) if isinstance(exc, DesignError) \
+            else str(exc)
+        raise DesignError(Problem("--speed", speed, rule)) from None
+
+
+SpeedOpt = Annotated[str | None, typer.Option(
+    "--speed", help="Off-design speed, e.g. '100 km/h' (default: the design's).")]
+
+
 @app.command("equilibrium")
 @_friendly
 def equilibrium_cmd(
     design: DesignArg = DEFAULT_DESIGN,
     as_json: JsonOpt = False,
-    speed: Annotated[str | None, typer.Option(
-        "--speed", help="Off-design speed, e.g. '100 km/h' (default: the design's).")] = None,
+    speed: SpeedOpt = None,
 ) -> None:
     """Static equilibrium with the nonlinear force laws, and each element's linearisation."""
     from podsim.equilibrium import solve
-    from podsim.units import parse_quantity
 
-    explicit, _ = load_explicit(design)
-    if speed is not None:
-        try:
-            value = parse_quantity(speed, "speed")
-            explicit = explicit.replace({"operating.speed": value})
-        except ValueError as exc:  # DesignError is a ValueError too
-            rule = "; ".join(p.rule for p in exc.problems) if isinstance(exc, DesignError) \
-                else str(exc)
-            raise DesignError(Problem("--speed", speed, rule)) from None
-    eq = solve(explicit)
+    eq = solve(_at_speed(load_explicit(design)[0], speed))
     data = eq.to_dict()
     if as_json:
         print_json(data)
         return
     print_equilibrium(data)
+
+
+@app.command("modes")
+@_friendly
+def modes_cmd(
+    design: DesignArg = DEFAULT_DESIGN,
+    model: Annotated[str, typer.Option("--model", help="View: 3dof, 4dof or 7dof.")] = "3dof",
+    as_json: JsonOpt = False,
+    speed: SpeedOpt = None,
+    geometric: Annotated[bool, typer.Option(
+        "--geometric/--no-geometric",
+        help="Include the stiffness of the static forces turning with the body.")] = True,
+) -> None:
+    """Natural frequencies, damping ratios and mode shapes of a vibration model."""
+    from podsim.analysis.modal import modes
+    from podsim.models.views import build
+
+    result = modes(build(_at_speed(load_explicit(design)[0], speed), model,
+                         geometric=geometric))
+    data = result.to_dict()
+    if as_json:
+        print_json(data)
+        return
+    print_modes(data)
+
+
+def print_modes(data: dict[str, Any]) -> None:
+    op = data["operating_point"]
+    table = Table(title=f"Modes of the {data['model']} model of '{op['design']}' "
+                        f"at {op['speed_m_s']:.4g} m/s")
+    for col in ("#", "f [Hz]", "f_d [Hz]", "zeta"):
+        table.add_column(col, justify="right")
+    table.add_column("description")
+    for m in data["modes"]:
+        zeta = "-" if m["damping_ratio"] is None else f"{m['damping_ratio']:.4f}"
+        fd = "-" if m["damped_frequency_hz"] is None else f"{m['damped_frequency_hz']:.4g}"
+        table.add_row(str(m["number"]), f"{m['frequency_hz']:.4g}", fd, zeta, m["description"])
+    out.print(table)
+    for title, key, fmt in (("Mode shapes (largest component +1)", "shape", "{:+.3f}"),
+                            ("Kinetic energy share per DOF", "energy", "{:.1%}")):
+        grid = Table(title=title)
+        grid.add_column("#", justify="right")
+        for dof, unit in data["units"].items():
+            grid.add_column(f"{dof} [{unit}]" if key == "shape" else dof, justify="right")
+        for m in data["modes"]:
+            grid.add_row(str(m["number"]), *(fmt.format(m[key][d]) for d in data["dofs"]))
+        out.print(grid)
+    for w in data["warnings"]:
+        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
 
 
 def print_equilibrium(data: dict[str, Any]) -> None:

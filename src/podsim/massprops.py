@@ -15,10 +15,12 @@ class MassProperties:
 
     mass: float
     cg: np.ndarray
-    inertia: np.ndarray  # (Ixx, Iyy, Izz)
+    inertia: np.ndarray  # (Ixx, Iyy, Izz): the diagonal of ``tensor``
     body_mass: float
     body_cg: np.ndarray
     body_inertia: np.ndarray
+    #: Full inertia tensor about the CG; off-diagonal terms come from modules off the CG.
+    tensor: np.ndarray
 
 
 def box_inertia(mass: float, envelope: Envelope) -> np.ndarray:
@@ -56,9 +58,14 @@ def mass_properties(design: Design) -> MassProperties:
     total = float(sum(masses))
     cg = sum(mi * pi for mi, pi in zip(masses, points, strict=True)) / total
     own = [body_inertia(design)] + [np.zeros(3) for _ in design.modules]
-    inertia = np.zeros(3)
+    tensor = np.zeros((3, 3))
     for mi, pi, ii in zip(masses, points, own, strict=True):
-        d = pi - cg
-        inertia += ii + mi * np.array([d[1] ** 2 + d[2] ** 2, d[0] ** 2 + d[2] ** 2,
-                                       d[0] ** 2 + d[1] ** 2])
-    return MassProperties(total, np.asarray(cg, dtype=float), inertia, b.mass, body_cg, own[0])
+        tensor += np.diag(ii) + point_inertia(mi, pi - cg)
+    return MassProperties(total, np.asarray(cg, dtype=float), np.diag(tensor).copy(), b.mass,
+                          body_cg, own[0], tensor)
+
+
+def point_inertia(mass: float, offset: np.ndarray) -> np.ndarray:
+    """Inertia tensor of a point mass at ``offset`` from the reference: m (|d|^2 I - d d^T)."""
+    d = np.asarray(offset, dtype=float)
+    return mass * (float(d @ d) * np.eye(3) - np.outer(d, d))

@@ -1,0 +1,1 @@
+"""Analyses of linear models: modes (more to come: time response, comfort)."""

@@ -1,0 +1,243 @@
+"""Modal analysis of a linear model (MODEL.md §8).
+
+Undamped: the generalised symmetric eigenproblem ``K phi = omega^2 M phi`` (scipy ``eigh``),
+frequencies ascending; modes with ``omega^2 <= RIGID_TOL * max(omega^2)`` are rigid. Shapes
+are normalised so that the component of largest magnitude is +1 (the paper's convention; the
+components mix metres and radians, so the energy fractions below are the unit-free way to tell
+modes apart). For a mode that moves the main body in heave z and pitch theta, the node is the
+body station with no vertical motion, ``z - x theta = 0``, so ``x_node = z / theta`` from the
+body's CG (positive ahead); heave and pitch are in the *same sense* when their shape components
+have the same sign (body up while the nose goes down: node ahead of the CG), else *opposite*.
+
+Damped: the eigenvalues ``lambda`` of the first-order form ``[[0, I], [-M^-1 K, -M^-1 C]]``,
+matched one to one to the undamped modes by the mass-weighted modal assurance criterion of
+their displacement parts (Hungarian assignment), give ``f_n = |lambda| / 2 pi``,
+``f_d = Im(lambda) / 2 pi`` and ``zeta = -Re(lambda) / |lambda|`` (negative: the mode grows).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from scipy.linalg import eig, eigh
+from scipy.optimize import linear_sum_assignment
+
+from podsim.models.linear import LinearModel
+
+RIGID_TOL = 1e-9
+#: A mode is described as "pure" when one DOF holds at least this share of its kinetic energy.
+PURE_SHARE = 0.95
+#: Heave and pitch each need this share of the body's energy for a "heave-pitch" mode.
+COUPLED_SHARE = 0.05
+
+_WORDS = {"body_": "body ", "front_": "front magnet ", "rear_": "rear magnet "}
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One mode: undamped frequency [Hz], shape, energy shares, matched damped eigenvalue."""
+
+    number: int
+    frequency_hz: float
+    rigid: bool
+    shape: dict[str, float]
+    energy: dict[str, float]
+    damped_frequency_hz: float | None
+    damping_ratio: float | None
+    mac: float | None  # match quality between the damped and undamped shapes
+    node_x_m: float | None
+    sense: str | None
+    load_share: float | None  # share of the maneuver input that excites this mode
+    strain: dict[str, float]  # share of the modal strain energy per element kind
+    description: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "number": self.number,
+            "frequency_hz": self.frequency_hz,
+            "damped_frequency_hz": self.damped_frequency_hz,
+            "damping_ratio": self.damping_ratio,
+            "rigid": self.rigid,
+            "shape": dict(self.shape),
+            "energy": dict(self.energy),
+            "node_x_m": self.node_x_m,
+            "sense": self.sense,
+            "load_share": self.load_share,
+            "strain_energy": dict(self.strain),
+            "mac_damped": self.mac,
+            "description": self.description,
+        }
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    model: LinearModel
+    modes: list[Mode]
+    vectors: np.ndarray  # columns: normalised undamped shapes
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        return np.array([m.frequency_hz for m in self.modes])
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"model": self.model.view, "dofs": self.model.labels,
+                "units": dict(zip(self.model.labels, self.model.units, strict=True)),
+                "modes": [m.to_dict() for m in self.modes],
+                "operating_point": _plain(self.model.operating_point),
+                "warnings": list(self.warnings)}
+
+
+def _plain(d: dict[str, Any]) -> dict[str, Any]:
+    return {k: (float(v) if isinstance(v, np.floating) else v) for k, v in d.items()}
+
+
+def undamped(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """omega^2 [rad^2/s^2] ascending and the shapes (columns), largest component +1."""
+    w2, vecs = eigh(model.K, model.M)
+    top = max(float(np.max(np.abs(w2))), 1e-300)
+    w2 = np.where(np.abs(w2) <= RIGID_TOL * top, 0.0, w2)
+    for j in range(vecs.shape[1]):
+        k = int(np.argmax(np.abs(vecs[:, j])))
+        vecs[:, j] = vecs[:, j] / vecs[k, j]
+    return w2, vecs
+
+
+def damped(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """State-space eigenvalues and the displacement parts of their eigenvectors."""
+    n = model.size
+    minv = np.linalg.inv(model.M)
+    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ model.K, -minv @ model.C]])
+    lam, vec = eig(a)
+    return lam, vec[:n, :]
+
+
+def _mac(phi: np.ndarray, psi: np.ndarray, m: np.ndarray) -> float:
+    num = abs(np.conj(phi) @ m @ psi) ** 2
+    den = float(np.real(np.conj(phi) @ m @ phi) * np.real(np.conj(psi) @ m @ psi))
+    return float(num / den) if den > 0 else 0.0
+
+
+def _match(model: LinearModel, vecs: np.ndarray) -> list[tuple[complex, float]]:
+    """For each undamped mode, the damped eigenvalue (one per pair) and the MAC of the match."""
+    lam, psi = damped(model)
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    keep = [i for i in range(lam.size) if lam[i].imag > 1e-9 * scale
+            or abs(lam[i].imag) <= 1e-9 * scale]
+    mac = np.array([[_mac(vecs[:, j], psi[:, i], model.M) for i in keep]
+                    for j in range(vecs.shape[1])])
+    rows, cols = linear_sum_assignment(-mac)
+    out: list[tuple[complex, float]] = [(0j, 0.0)] * vecs.shape[1]
+    for r, c in zip(rows, cols, strict=True):
+        out[r] = (complex(lam[keep[c]]), float(mac[r, c]))
+    return out
+
+
+def _word(label: str) -> str:
+    for prefix, word in _WORDS.items():
+        if label.startswith(prefix):
+            return word + label[len(prefix):]
+    return label
+
+
+def _main_heave_pitch(model: LinearModel) -> tuple[int, int] | None:
+    main = model.dofs[0].body
+    idx = {d.freedom: i for i, d in enumerate(model.dofs) if d.body == main}
+    if "z" in idx and "ry" in idx:
+        return idx["z"], idx["ry"]
+    return None
+
+
+def _describe(model: LinearModel, shape: np.ndarray, energy: np.ndarray, rigid: bool
+              ) -> tuple[str, float | None, str | None]:
+    labels = model.labels
+    order = np.argsort(-energy)
+    top = int(order[0])
+    hp = _main_heave_pitch(model)
+    if rigid:
+        return f"rigid {_word(labels[top]).split(' ')[-1]}", None, None
+    node, sense = None, None
+    if hp is not None:
+        iz, ip = hp
+        if energy[iz] >= COUPLED_SHARE and energy[ip] >= COUPLED_SHARE:
+            node = float(shape[iz] / shape[ip])
+            sense = "same" if shape[iz] * shape[ip] > 0 else "opposite"
+    if energy[top] >= PURE_SHARE:
+        return f"pure {_word(labels[top])}", node, sense
+    if node is not None and sense is not None:
+        assert hp is not None
+        where = "ahead of" if node > 0 else "behind"
+        text = f"heave–pitch, {sense} sense, node {abs(node):.3g} m {where} the CG"
+        others = [i for i in order if i not in hp and energy[i] >= 0.1]
+        if others:
+            text += " with " + ", ".join(f"{_word(labels[i])} ({energy[i]:.0%})" for i in others)
+        return text, node, sense
+    big = [int(i) for i in order if energy[i] >= 0.1]
+    if len(big) == 1:
+        return f"mostly {_word(labels[top])} ({energy[top]:.0%})", node, sense
+    if len(big) == 2 and model.dofs[big[0]].freedom == model.dofs[big[1]].freedom:
+        phase = "in phase" if shape[big[0]] * shape[big[1]] > 0 else "in opposition"
+        return (f"{_word(labels[big[0]])} and {_word(labels[big[1]])} {phase} "
+                f"({energy[big[0]]:.0%}, {energy[big[1]]:.0%})"), node, sense
+    return " + ".join(f"{_word(labels[i])} ({energy[i]:.0%})" for i in big), node, sense
+
+
+def modes(model: LinearModel) -> ModalResult:
+    """Undamped and damped modes of ``model`` (see the module docstring)."""
+    w2, vecs = undamped(model)
+    matches = _match(model, vecs)
+    b = model.b
+    load_total = float(b @ np.linalg.solve(model.M, b)) if np.any(b) else 0.0
+    out = []
+    n_rigid = 0
+    for j in range(vecs.shape[1]):
+        phi = vecs[:, j]
+        mphi = model.M @ phi
+        gen_mass = float(phi @ mphi)
+        energy = phi * mphi / gen_mass
+        rigid = w2[j] == 0.0
+        n_rigid += rigid
+        text, node, sense = _describe(model, phi, energy, rigid)
+        lam, mac = matches[j]
+        if rigid or lam.imag == 0.0:
+            fd, zeta = (0.0 if rigid else None), None
+        else:
+            fd, zeta = lam.imag / (2 * math.pi), -lam.real / abs(lam)
+        share = float((phi @ b) ** 2 / gen_mass / load_total) if load_total > 0 else None
+        out.append(Mode(j + 1, float(math.sqrt(max(w2[j], 0.0)) / (2 * math.pi)), bool(rigid),
+                        dict(zip(model.labels, map(float, phi), strict=True)),
+                        dict(zip(model.labels, map(float, energy), strict=True)),
+                        fd, zeta, mac, node, sense, share,
+                        {} if rigid else _strain(model, phi), text))
+    return ModalResult(model, out, vecs, _warnings(model, out, n_rigid))
+
+
+def _strain(model: LinearModel, phi: np.ndarray) -> dict[str, float]:
+    """Share of ``phi^T K phi`` stored in each element kind (geometric stiffness left out)."""
+    per: dict[str, float] = {}
+    for el, row in zip(model.elements, model.rows, strict=True):
+        per[el.kind] = per.get(el.kind, 0.0) + el.stiffness * float(row @ phi) ** 2
+    total = sum(per.values())
+    return {k: v / total for k, v in per.items()} if total > 0 else {}
+
+
+def _warnings(model: LinearModel, out: list[Mode], n_rigid: int) -> list[str]:
+    warnings = []
+    if n_rigid != model.rigid_modes:
+        warnings.append(f"{model.view}: {n_rigid} rigid modes where the view declares "
+                        f"{model.rigid_modes}: check the element layout")
+    for kind, tau in model.operating_point.get("time_constants_s", {}).items():
+        for m in out:
+            wt = 2 * math.pi * m.frequency_hz * tau
+            if m.strain.get(kind, 0.0) >= 0.05 and wt > 0.1:
+                warnings.append(f"mode {m.number} ({m.frequency_hz:.3g} Hz): omega tau of the "
+                                f"{kind} elements is {wt:.2g} (> 0.1), so their quasi-static "
+                                "stiffness and damping are approximate for it")
+    for m in out:
+        if m.damping_ratio is not None and m.damping_ratio < 0:
+            warnings.append(f"mode {m.number} ({m.frequency_hz:.3g} Hz) is unstable: "
+                            f"damping ratio {m.damping_ratio:.3g}")
+    return warnings

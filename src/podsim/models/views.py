@@ -1,0 +1,217 @@
+"""Views of one design: which bodies and freedoms a vibration model keeps (MODEL.md §7).
+
+Every view is assembled by :func:`podsim.models.linear.assemble` from the same equilibrium:
+the element stiffnesses and damping are those of the nonlinear force laws linearised at the
+operating point. A view is a function registered under a name; adding one (a 6-DOF body with
+magnets, say) means writing one more such function and nothing else.
+
+Positions are in the design frame (x forward, y left, z up; cushion faces at z = 0). The
+generalised coordinates are displacements from the equilibrium, each body's at its own CG.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from podsim.constants import G0
+from podsim.design.schema import Design
+from podsim.equilibrium import Equilibrium
+from podsim.equilibrium import solve as solve_equilibrium
+from podsim.errors import DesignError, Problem
+from podsim.massprops import point_inertia
+from podsim.models.kinematics import X_AXIS, Z_AXIS, Dof, Element, RigidBody
+from podsim.models.linear import LinearModel, assemble
+
+Load = tuple[str, np.ndarray, np.ndarray, float]
+
+
+@dataclass(frozen=True)
+class ViewSpec:
+    name: str
+    description: str
+    builder: Callable[[Equilibrium, bool], LinearModel]
+
+
+VIEWS: dict[str, ViewSpec] = {}
+
+
+def register(name: str, description: str) -> Callable[
+        [Callable[[Equilibrium, bool], LinearModel]], Callable[[Equilibrium, bool], LinearModel]]:
+    def wrap(fn: Callable[[Equilibrium, bool], LinearModel]
+             ) -> Callable[[Equilibrium, bool], LinearModel]:
+        VIEWS[name] = ViewSpec(name, description, fn)
+        return fn
+    return wrap
+
+
+def build(source: Design | Equilibrium, view: str = "3dof", *,
+          geometric: bool = True) -> LinearModel:
+    """The linear model ``view`` of a design (solving its equilibrium) or of an equilibrium.
+
+    ``geometric`` adds the stiffness of the static element forces turning with the body
+    (see :func:`podsim.models.kinematics.geometric_stiffness`); MODEL.md §7 leaves it out.
+    """
+    if view not in VIEWS:
+        raise DesignError(Problem("model", view, f"must be one of {sorted(VIEWS)}"))
+    eq = source if isinstance(source, Equilibrium) else solve_equilibrium(source)
+    return VIEWS[view].builder(eq, geometric)
+
+
+def _operating_point(eq: Equilibrium) -> dict[str, object]:
+    from podsim.design.io import design_hash
+
+    return {"design": eq.design.name, "design_sha256": design_hash(eq.design),
+            "speed_m_s": eq.parts.speed, "heave_m": eq.heave, "pitch_rad": eq.pitch,
+            "roll_rad": eq.roll, "drive": eq.design.drive.mode if eq.design.drive else None,
+            "time_constants_s": _time_constants(eq)}
+
+
+def _time_constants(eq: Equilibrium) -> dict[str, float]:
+    """The slowest internal lag each element kind's quasi-static law neglects, keyed by element
+    kind: the cushion pressure time constant and the EDS circuit's L/R = 1/(k v_t) (MODEL.md §4)
+    for both the bare EDS element and the link-and-magnet chain."""
+    out = {}
+    taus = [c.extra.get("indicators", {}).get("pressure_time_constant") for c in eq.cushions]
+    taus = [t for t in taus if t is not None]
+    if taus:
+        out["cushion"] = float(max(taus))
+    lrs = [el.array.wavelength / (2 * np.pi * r.extra["transition_speed_m_s"])
+           for el, r in zip(eq.parts.magnets, eq.magnets, strict=True)]
+    if lrs:
+        out["eds"] = out["magnet"] = float(max(lrs))
+    return out
+
+
+def _cushions(eq: Equilibrium, body: str) -> list[Element]:
+    cg = eq.parts.mass.cg
+    return [Element(c.name, "cushion", body, np.array([c.x + cg[0], c.y + cg[1], 0.0]), Z_AXIS,
+                    c.stiffness, c.damping, preload=c.force, gap=c.gap)
+            for c in eq.cushions]
+
+
+def _module_points(eq: Equilibrium) -> dict[str, np.ndarray]:
+    from podsim.massprops import module_y
+
+    return {m.name: np.array([m.x, module_y(eq.design, m.name), m.z]) for m in eq.design.modules}
+
+
+def _array_point(eq: Equilibrium, i: int) -> np.ndarray:
+    el = eq.parts.magnets[i]
+    mod = next(m for m in eq.design.modules if m.name == el.module)
+    return np.array([mod.x, el.y + eq.parts.mass.cg[1], mod.z])
+
+
+def _drive_loads(eq: Equilibrium, body_of: dict[str, str]) -> list[Load]:
+    """Force-driven propulsion/braking: s_i m_tot per unit acceleration on module i."""
+    design = eq.design
+    if design.drive is None or not design.modules:
+        return []
+    shares = _shares(eq)
+    pts = _module_points(eq)
+    m_tot = eq.parts.mass.mass
+    return [(body_of[name], pts[name], X_AXIS, shares[name] * m_tot) for name in shares]
+
+
+def _shares(eq: Equilibrium) -> dict[str, float]:
+    """Drive share per module: front_share to the front module, the rest to the rear."""
+    front, rear = _front_rear(eq)
+    assert eq.design.drive is not None
+    s = eq.design.drive.front_share
+    return {front: s, rear: 1.0 - s}
+
+
+def _front_rear(eq: Equilibrium) -> tuple[str, str]:
+    mods = sorted(eq.design.modules, key=lambda m: m.x, reverse=True)
+    if len(mods) != 2:
+        raise DesignError(Problem("modules", [m.name for m in mods],
+                                  "a half-vehicle view needs exactly two magnet modules "
+                                  "(front and rear)"))
+    return mods[0].name, mods[1].name
+
+
+@register("3dof", "rigid pod: heave, pitch, roll (MODEL.md §7)")
+def three_dof(eq: Equilibrium, geometric: bool) -> LinearModel:
+    """Rigid pod, magnet modules fixed to it; every cushion and magnet array a vertical
+    spring-damper to the guideway at its (x, y).
+
+    An array reaches the guideway through its share of the module's vertical link: the chain
+    has the series stiffness ``k_s = k_m k_l / (k_m + k_l)`` and, for ``omega c << k``, the
+    damping ``c_s = k_s^2 (c_l / k_l^2 + c_m / k_m^2)`` (expand ``1/(k + i omega c)`` to first
+    order in omega). Stiff links give ``k_s -> k_m``, the 7-DOF view's limit. The longitudinal
+    direction is quasi-static: the drive force at the modules' height is a pitch moment.
+    """
+    mp = eq.parts.mass
+    pod = RigidBody("pod", mp.mass, mp.cg, mp.tensor)
+    dofs = [Dof("heave", "pod", "z"), Dof("pitch", "pod", "ry"), Dof("roll", "pod", "rx")]
+    elements = _cushions(eq, "pod")
+    for i, (el, res) in enumerate(zip(eq.parts.magnets, eq.magnets, strict=True)):
+        km, cm, kl, cl = res.stiffness, res.damping, el.link_stiffness, el.link_damping
+        ks = km * kl / (km + kl)
+        cs = ks**2 * (cl / kl**2 + cm / km**2)
+        elements.append(Element(el.name, "magnet", "pod", _array_point(eq, i), Z_AXIS, ks, cs,
+                                preload=res.force, gap=res.gap, gap_gain=kl / (km + kl)))
+    loads = _drive_loads(eq, {m.name: "pod" for m in eq.design.modules})
+    return assemble("3dof", [pod], dofs, elements, loads, 0, _operating_point(eq), geometric)
+
+
+def _half_vehicle(eq: Equilibrium, geometric: bool, longitudinal: bool, cushions: bool,
+                  name: str) -> LinearModel:
+    mp = eq.parts.mass
+    front, rear = _front_rear(eq)
+    pts = _module_points(eq)
+    mods = {m.name: m for m in eq.design.modules}
+    body = RigidBody("body", mp.body_mass, mp.body_cg, np.diag(mp.body_inertia))
+    bodies = [body] + [RigidBody(n, mods[n].mass, pts[n], point_inertia(0.0, np.zeros(3)))
+                       for n in (front, rear)]
+    dofs = [Dof("body_heave", "body", "z"), Dof("body_pitch", "body", "ry"),
+            Dof("front_heave", front, "z"), Dof("rear_heave", rear, "z")]
+    if longitudinal:
+        dofs = [Dof("body_surge", "body", "x"), dofs[0], dofs[1], Dof("front_surge", front, "x"),
+                dofs[2], Dof("rear_surge", rear, "x"), dofs[3]]
+    elements = _cushions(eq, "body") if cushions else []
+    for i, (el, res) in enumerate(zip(eq.parts.magnets, eq.magnets, strict=True)):
+        elements.append(Element(el.name, "eds", el.module, _array_point(eq, i), Z_AXIS,
+                                res.stiffness, res.damping, preload=res.force, gap=res.gap))
+    for n in (front, rear):
+        lk = mods[n].links
+        link_force = sum(r.force for e, r in zip(eq.parts.magnets, eq.magnets, strict=True)
+                         if e.module == n) - mods[n].mass * G0
+        elements.append(Element(f"{n}-link-vertical", "link-vertical", "body", pts[n], Z_AXIS,
+                                lk.vertical_stiffness, lk.vertical_damping, n, pts[n],
+                                preload=link_force))
+        if longitudinal:
+            elements.append(Element(f"{n}-link-longitudinal", "link-longitudinal", "body",
+                                    pts[n], X_AXIS, lk.longitudinal_stiffness,
+                                    lk.longitudinal_damping, n, pts[n]))
+    drive = eq.design.drive
+    loads: list[Load] = []
+    rigid = 0
+    if longitudinal and drive is not None and drive.mode == "coupled":
+        assert drive.stiffness is not None and drive.damping is not None
+        for n, s in _shares(eq).items():
+            elements.append(Element(f"{n}-drive", "drive", n, pts[n], X_AXIS,
+                                    s * drive.stiffness, s * drive.damping))
+    elif longitudinal:
+        loads = _drive_loads(eq, {front: front, rear: rear})
+        rigid = 1
+    return assemble(name, bodies, dofs, elements, loads, rigid, _operating_point(eq), geometric)
+
+
+@register("7dof", "half vehicle: body surge/heave/pitch, front and rear module surge/heave")
+def seven_dof(eq: Equilibrium, geometric: bool) -> LinearModel:
+    """Body (mass without the modules, pitch inertia about its own CG) and the two magnet
+    modules as point masses on vertical and longitudinal links (MODEL.md §7). Force-driven
+    drive (default): the drive force acts on the modules and the surge is a rigid mode;
+    coupled: a spring-damper from each module to the guideway, ``front_share`` of the
+    design's drive stiffness and damping to the front module and the rest to the rear."""
+    return _half_vehicle(eq, geometric, longitudinal=True, cushions=True, name="7dof")
+
+
+@register("4dof", "OrcaPod form: body heave/pitch, front and rear module heave")
+def four_dof(eq: Equilibrium, geometric: bool) -> LinearModel:
+    """The 7-DOF view without its longitudinal freedoms (and the elements acting along them)
+    and without the cushions: an EDS-only pod (MODEL.md §7, paper claim 7)."""
+    return _half_vehicle(eq, geometric, longitudinal=False, cushions=False, name="4dof")
