@@ -130,3 +130,32 @@ def test_presets_are_listed_and_valid() -> None:
         assert res.returncode == 0, res.stderr
     res = podsim("size", "asymmetric-pod", "--json")
     assert res.returncode == 0, res.stderr
+
+
+@pytest.mark.parametrize("view", ["3dof", "4dof", "7dof"])
+def test_modes_json_has_the_issue_keys(view: str) -> None:
+    res = podsim("modes", "--model", view, "--json")
+    assert res.returncode == 0, res.stderr
+    data = json.loads(res.stdout)
+    assert data["model"] == view
+    assert len(data["modes"]) == len(data["dofs"])
+    freqs = [m["frequency_hz"] for m in data["modes"]]
+    assert freqs == sorted(freqs)
+    for m in data["modes"]:
+        assert set(m) >= {"frequency_hz", "damping_ratio", "rigid", "shape", "node_x_m", "sense"}
+        assert set(m["shape"]) == set(data["dofs"])
+        assert max(m["shape"].values(), key=abs) == 1.0
+    if view == "7dof":
+        assert data["modes"][0]["rigid"] and data["modes"][0]["description"] == "rigid surge"
+
+
+def test_modes_table_describes_the_modes() -> None:
+    res = podsim("modes", "--model", "3dof")
+    assert res.returncode == 0, res.stderr
+    assert "pure roll" in res.stdout and "heave–pitch, opposite sense" in res.stdout
+
+
+def test_modes_rejects_an_unknown_view() -> None:
+    res = podsim("modes", "--model", "5dof")
+    assert res.returncode == 2
+    assert "model = '5dof'" in res.stderr and "Traceback" not in res.stderr

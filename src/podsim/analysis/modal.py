@@ -30,8 +30,8 @@ from podsim.models.linear import LinearModel
 RIGID_TOL = 1e-9
 #: A mode is described as "pure" when one DOF holds at least this share of its kinetic energy.
 PURE_SHARE = 0.95
-#: Heave and pitch each need this share of the body's energy for a "heave-pitch" mode.
-COUPLED_SHARE = 0.05
+#: Heave and pitch each need this share of the energy for a node and sense to be reported.
+COUPLED_SHARE = 0.01
 
 _WORDS = {"body_": "body ", "front_": "front magnet ", "rear_": "rear magnet "}
 

@@ -1,0 +1,190 @@
+"""The vibration views of the default design against independent references.
+
+- K from the nonlinear force laws: central finite differences of the generalised forces on the
+  rigid pod under exact rotations (scipy Rotation) reproduce the assembled 3-DOF K.
+- Hand assembly from the equilibrium report's numbers (no podsim assembly code).
+- Limits between views: stiff links take the 7-DOF model to the 3-DOF one; dropping the
+  longitudinal freedoms and the cushions from the 7-DOF assembly gives the 4-DOF one.
+- Paper claim 3 (MODEL.md §10).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from podsim.analysis.modal import modes
+from podsim.constants import G0
+from podsim.design import Design
+from podsim.equilibrium import Equilibrium, array_static, solve
+from podsim.models.kinematics import geometric_stiffness
+from podsim.models.views import VIEWS, build
+
+
+@pytest.fixture(scope="module")
+def eq(design: Design) -> Equilibrium:
+    return solve(design)
+
+
+@pytest.mark.parametrize("view", sorted(VIEWS))
+def test_matrices_symmetric_and_k_has_exactly_the_declared_rigid_modes(eq: Equilibrium,
+                                                                       view: str) -> None:
+    model = build(eq, view)
+    for mat in (model.M, model.C, model.K):
+        np.testing.assert_array_equal(mat, mat.T)
+    assert np.all(np.linalg.eigvalsh(model.M) > 0)
+    # K is PSD up to round-off: eigenvalues of K scaled by M (generalised problem).
+    w2 = np.linalg.eigvals(np.linalg.solve(model.M, model.K)).real
+    top = np.max(w2)
+    assert np.all(w2 > -1e-9 * top)
+    assert int(np.sum(np.abs(w2) <= 1e-9 * top)) == model.rigid_modes
+    assert modes(model).warnings == [] or all("omega tau" in w for w in modes(model).warnings)
+
+
+def test_mass_and_cg_agree_between_views(eq: Equilibrium) -> None:
+    ref = build(eq, "3dof")
+    for view in ("4dof", "7dof"):
+        other = build(eq, view)
+        assert other.total_mass == pytest.approx(ref.total_mass, rel=1e-14)
+        np.testing.assert_allclose(other.cg, ref.cg, rtol=0, atol=1e-12)
+    assert ref.total_mass == pytest.approx(26000.0, rel=1e-12)
+
+
+def _q(eq: Equilibrium, model_view: str = "3dof") -> np.ndarray:
+    return np.array([eq.heave, eq.pitch, eq.roll])
+
+
+def _generalised_forces(eq: Equilibrium, dq: np.ndarray) -> np.ndarray:
+    """(F_z, M_y, M_x) on the rigid pod from the nonlinear force laws, with the pod moved from
+    equilibrium by dq = (heave, pitch, roll) as an exact rotation vector (rx = roll, ry = pitch).
+
+    Each cushion/array force is vertical, of the magnitude its law gives at the vertical
+    displacement of its point; moments are taken about the moved CG.
+    """
+    parts = eq.parts
+    cg = parts.mass.cg
+    q0 = np.array([eq.heave, eq.pitch, eq.roll]) + dq
+    rot = Rotation.from_rotvec([q0[2], q0[1], 0.0])
+    total = np.zeros(3)
+    points, forces = [], []
+    for c in parts.cushions:
+        r = np.array([c.x, c.y, -cg[2]])
+        dz = q0[0] + (rot.apply(r) - r)[2]
+        st = c.model.evaluate(c.supply_pressure, c.ref_gap + dz, parts.ambient)
+        points.append(rot.apply(r))
+        forces.append(float(np.asarray(st.lift).reshape(-1)[0]))
+    mods = {m.name: m for m in eq.design.modules}
+    for m in parts.magnets:
+        r = np.array([m.x, m.y, mods[m.module].z - cg[2]])
+        dz = q0[0] + (rot.apply(r) - r)[2]
+        _, state = array_static(m, float(dz), parts.speed)
+        points.append(rot.apply(r))
+        forces.append(float(state.lift))
+    for p, f in zip(points, forces, strict=True):
+        moment = np.cross(p, [0.0, 0.0, f])
+        total += np.array([f, moment[1], moment[0]])
+    total[0] -= parts.mass.mass * G0
+    return total
+
+
+def test_3dof_stiffness_is_the_derivative_of_the_nonlinear_forces(eq: Equilibrium) -> None:
+    """Central differences, steps 1e-7 m and 1e-8 rad: the force laws' curvature gives a
+    truncation error ~ (h/gap)^2 ~ 1e-8, round-off ~ eps W / (k h) ~ 1e-9 (the result is the
+    same to 5e-7 for steps 1e-6 to 1e-8). The model takes its lever arms in the reference
+    configuration; the equilibrium pitch (2.8e-5 rad) moves the cushion force lines by
+    z theta ~ 2.5e-5 m, which changes K_pitch,heave = sum k x by sum k z theta / sum k x
+    ~ 3.4e-5 (measured). Tolerance 1e-4 of each column's largest entry. Without the geometric
+    term the roll entry would be off by W z_face / K_roll ~ 3 %, so the test pins that term."""
+    model = build(eq, "3dof")
+    steps = np.array([1e-7, 1e-8, 1e-8])
+    k_fd = np.zeros((3, 3))
+    for j in range(3):
+        e = np.zeros(3)
+        e[j] = steps[j]
+        k_fd[:, j] = -(_generalised_forces(eq, e) - _generalised_forces(eq, -e)) / (2 * steps[j])
+    for j in range(3):
+        scale = np.max(np.abs(model.K[:, j]))
+        np.testing.assert_allclose(k_fd[:, j], model.K[:, j], rtol=0, atol=1e-4 * scale)
+    no_geo = build(eq, "3dof", geometric=False)
+    assert abs(no_geo.K[2, 2] / k_fd[2, 2] - 1) > 0.01
+
+
+def test_3dof_frequencies_follow_from_the_equilibrium_report(eq: Equilibrium) -> None:
+    """Hand assembly from `podsim equilibrium --json` numbers and the mass properties."""
+    data = eq.to_dict()
+    mp = eq.parts.mass
+    k = np.zeros((3, 3))
+    for e in data["elements"]:
+        kk = e["stiffness_N_per_m"] if e["kind"] == "cushion" else \
+            e["series_stiffness_N_per_m"]
+        row = np.array([1.0, -e["x_m"], e["y_m"]])
+        k += kk * np.outer(row, row)
+    inertia = mp.tensor
+    m = np.array([[mp.mass, 0, 0], [0, inertia[1, 1], -inertia[1, 0]],
+                  [0, -inertia[0, 1], inertia[0, 0]]])
+    hand = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(m, k)).real)) / (2 * math.pi)
+    model = build(eq, "3dof", geometric=False)
+    np.testing.assert_allclose(modes(model).frequencies_hz, hand, rtol=1e-10)
+
+
+def _stiff_links(design: Design, factor: float) -> Design:
+    changes: dict[str, object] = {}
+    for i, mod in enumerate(design.modules):
+        changes[f"modules[{i}].links.vertical_stiffness"] = mod.links.vertical_stiffness * factor
+        changes[f"modules[{i}].links.longitudinal_stiffness"] = \
+            mod.links.longitudinal_stiffness * factor
+    return design.replace(changes)
+
+
+def test_7dof_with_stiff_links_tends_to_3dof_heave_and_pitch(design: Design) -> None:
+    """Links 1e4 times stiffer: the module-on-link corrections are O(k_eds / k_link) ~ 1e-4,
+    so the 7-DOF heave-pitch pair meets the 3-DOF pair within 1e-3; at the real links they
+    differ by more (the test shows the convergence, not a coincidence)."""
+    def pairs(d: Design) -> tuple[np.ndarray, np.ndarray]:
+        three = [m.frequency_hz for m in modes(build(d, "3dof")).modes if m.energy["roll"] < 0.5]
+        seven = [m.frequency_hz for m in modes(build(d, "7dof")).modes if not m.rigid][:2]
+        return np.array(three), np.array(seven)
+
+    f3, f7 = pairs(_stiff_links(design, 1e4))
+    assert f3.size == f7.size == 2
+    np.testing.assert_allclose(f7, f3, rtol=1e-3)
+    f3_real, f7_real = pairs(design)
+    assert np.max(np.abs(f7_real / f3_real - 1)) > 10 * np.max(np.abs(f7 / f3 - 1))
+
+
+@pytest.mark.parametrize("geometric", [False, True])
+def test_4dof_is_the_7dof_without_longitudinal_dofs_and_cushions(eq: Equilibrium,
+                                                                 geometric: bool) -> None:
+    """Paper claim 7: subtract the cushions' (and longitudinal elements') contributions from the
+    7-DOF assembly, delete the surge rows and columns: exactly the 4-DOF matrices."""
+    seven = build(eq, "7dof", geometric=geometric)
+    four = build(eq, "4dof", geometric=geometric)
+    dropped = {"cushion", "link-longitudinal", "drive"}
+    k_drop, c_drop = seven.part(dropped)
+    if geometric:
+        for el in seven.elements:
+            if el.kind in dropped and el.preload:
+                k_drop = k_drop + geometric_stiffness(el, seven.bodies, seven.dofs)
+    keep = [seven.index(label) for label in four.labels]
+    sub = np.ix_(keep, keep)
+    scale = np.max(np.abs(four.K))
+    np.testing.assert_allclose((seven.K - k_drop)[sub], four.K, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose((seven.C - c_drop)[sub], four.C, rtol=0,
+                               atol=1e-12 * np.max(np.abs(four.C)))
+    np.testing.assert_array_equal(seven.M[sub], four.M)
+
+
+def test_paper_claim_3_mode_order_on_the_default_design(eq: Equilibrium) -> None:
+    """MODEL.md §10 claim 3. Found: mode 1 pure roll (3.28 Hz), mode 2 heave-pitch in the
+    opposite sense (node behind the CG), mode 3 in the same sense (node far ahead). Roll is
+    lowest because the cushions' lateral lever (+-0.625 m) is short against the roll inertia,
+    while pitch has +-9.6 m levers; the nose-heavy CG couples heave and pitch."""
+    result = modes(build(eq, "3dof"))
+    m1, m2, m3 = result.modes
+    assert m1.energy["roll"] > 0.999 and m1.description == "pure roll"
+    assert m2.sense == "opposite" and m2.description.startswith("heave–pitch")
+    assert m3.sense == "same" and m3.description.startswith("heave–pitch")
+    assert m2.node_x_m is not None and m2.node_x_m < 0
