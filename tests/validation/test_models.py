@@ -18,14 +18,25 @@ from scipy.spatial.transform import Rotation
 
 from podsim.analysis.modal import modes
 from podsim.constants import G0
-from podsim.design import Design
+from podsim.design import Design, load
 from podsim.equilibrium import Equilibrium, array_static, solve
 from podsim.models.kinematics import geometric_stiffness
 from podsim.models.views import VIEWS, build
 
 
+@pytest.fixture(scope="module", params=["industrial-pod", "asymmetric-pod"])
+def eq(request: pytest.FixtureRequest, design: Design) -> Equilibrium:
+    """Both presets: the asymmetric one (CG off-centre in x and y, unequal modules, uneven
+    cushion spacing) makes sure agreement is not an accident of symmetry."""
+    if request.param == "industrial-pod":
+        return solve(design)
+    other = load(request.param)
+    assert isinstance(other, Design)
+    return solve(other)
+
+
 @pytest.fixture(scope="module")
-def eq(design: Design) -> Equilibrium:
+def default_eq(design: Design) -> Equilibrium:
     return solve(design)
 
 
@@ -41,7 +52,28 @@ def test_matrices_symmetric_and_k_has_exactly_the_declared_rigid_modes(eq: Equil
     top = np.max(w2)
     assert np.all(w2 > -1e-9 * top)
     assert int(np.sum(np.abs(w2) <= 1e-9 * top)) == model.rigid_modes
-    assert modes(model).warnings == [] or all("omega tau" in w for w in modes(model).warnings)
+    assert all("omega tau" in w for w in modes(model).warnings)
+
+
+def test_coupled_drive_removes_the_rigid_surge(default_eq: Equilibrium) -> None:
+    """A synchronous-motor drive (a spring to the guideway) makes K positive definite, and the
+    pod's surge on the drive spring is the lowest mode. Closed form: the whole pod on each
+    module's drive share s_i k_d in series with its longitudinal link k_x,
+    k_eff = sum s_i k_d k_x / (s_i k_d + k_x); the small surge-pitch coupling through the
+    links' height below the body CG is what the 0.5 % tolerance leaves for."""
+    d = default_eq.design.replace({"drive.mode": "coupled", "drive.stiffness": 5e6,
+                                   "drive.damping": 1e5})
+    model = build(d, "7dof")
+    assert model.rigid_modes == 0 and not np.any(model.b[[0, 3, 5]] > 0)
+    np.testing.assert_allclose(model.b, -np.diag(model.M) * [1, 0, 0, 1, 0, 1, 0])
+    result = modes(model)
+    first = result.modes[0]
+    assert not first.rigid and first.energy["body_surge"] > 0.9
+    k_eff = sum(0.5 * 5e6 * m.links.longitudinal_stiffness
+                / (0.5 * 5e6 + m.links.longitudinal_stiffness) for m in d.modules)
+    assert d.drive is not None and d.drive.front_share == 0.5
+    f_closed = math.sqrt(k_eff / model.total_mass) / (2 * math.pi)
+    assert first.frequency_hz == pytest.approx(f_closed, rel=5e-3)
 
 
 def test_mass_and_cg_agree_between_views(eq: Equilibrium) -> None:
@@ -50,11 +82,8 @@ def test_mass_and_cg_agree_between_views(eq: Equilibrium) -> None:
         other = build(eq, view)
         assert other.total_mass == pytest.approx(ref.total_mass, rel=1e-14)
         np.testing.assert_allclose(other.cg, ref.cg, rtol=0, atol=1e-12)
-    assert ref.total_mass == pytest.approx(26000.0, rel=1e-12)
-
-
-def _q(eq: Equilibrium, model_view: str = "3dof") -> np.ndarray:
-    return np.array([eq.heave, eq.pitch, eq.roll])
+    total = eq.design.body.mass + sum(m.mass for m in eq.design.modules)
+    assert ref.total_mass == pytest.approx(total, rel=1e-14)
 
 
 def _generalised_forces(eq: Equilibrium, dq: np.ndarray) -> np.ndarray:
@@ -93,11 +122,13 @@ def _generalised_forces(eq: Equilibrium, dq: np.ndarray) -> np.ndarray:
 def test_3dof_stiffness_is_the_derivative_of_the_nonlinear_forces(eq: Equilibrium) -> None:
     """Central differences, steps 1e-7 m and 1e-8 rad: the force laws' curvature gives a
     truncation error ~ (h/gap)^2 ~ 1e-8, round-off ~ eps W / (k h) ~ 1e-9 (the result is the
-    same to 5e-7 for steps 1e-6 to 1e-8). The model takes its lever arms in the reference
-    configuration; the equilibrium pitch (2.8e-5 rad) moves the cushion force lines by
-    z theta ~ 2.5e-5 m, which changes K_pitch,heave = sum k x by sum k z theta / sum k x
-    ~ 3.4e-5 (measured). Tolerance 1e-4 of each column's largest entry. Without the geometric
-    term the roll entry would be off by W z_face / K_roll ~ 3 %, so the test pins that term."""
+    same to 5e-7 for steps 1e-6 to 1e-8). The equilibrium is solved with MODEL.md §1's
+    small-angle gaps; the exact rotation used here moves each gap by a further
+    -z (theta^2 + phi^2) / 2 (4e-8 m for the asymmetric pod's 2.9e-4 rad roll), which changes
+    the stiffnesses by ~ dh/h ~ 4e-5. Measured worst column error: 2.3e-7 (default pod),
+    2.1e-5 (asymmetric pod); tolerance 1e-4 of each column's largest entry. Lever arms taken
+    in the reference instead of the equilibrium attitude would miss by 3.4e-5 and 2.4e-4, and
+    without the geometric term the roll entry would be off by W z_face / K_roll ~ 3 %."""
     model = build(eq, "3dof")
     steps = np.array([1e-7, 1e-8, 1e-8])
     k_fd = np.zeros((3, 3))
@@ -116,15 +147,21 @@ def test_3dof_frequencies_follow_from_the_equilibrium_report(eq: Equilibrium) ->
     """Hand assembly from `podsim equilibrium --json` numbers and the mass properties."""
     data = eq.to_dict()
     mp = eq.parts.mass
+    heights = {m.name: m.z - mp.cg[2] for m in eq.design.modules}
     k = np.zeros((3, 3))
     for e in data["elements"]:
-        kk = e["stiffness_N_per_m"] if e["kind"] == "cushion" else \
-            e["series_stiffness_N_per_m"]
-        row = np.array([1.0, -e["x_m"], e["y_m"]])
+        if e["kind"] == "cushion":
+            kk, z = e["stiffness_N_per_m"], -mp.cg[2]
+        else:
+            kk, z = e["series_stiffness_N_per_m"], heights[e["module"]]
+        # Lever arms in the equilibrium attitude: x + z theta, y - z phi (MODEL.md §1).
+        x, y = e["x_m"] + z * data["pitch_rad"], e["y_m"] - z * data["roll_rad"]
+        row = np.array([1.0, -x, y])
         k += kk * np.outer(row, row)
+    # Kinetic energy 1/2 w^T I w with the tensor's own (already negative) products.
     inertia = mp.tensor
-    m = np.array([[mp.mass, 0, 0], [0, inertia[1, 1], -inertia[1, 0]],
-                  [0, -inertia[0, 1], inertia[0, 0]]])
+    m = np.array([[mp.mass, 0, 0], [0, inertia[1, 1], inertia[1, 0]],
+                  [0, inertia[0, 1], inertia[0, 0]]])
     hand = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(m, k)).real)) / (2 * math.pi)
     model = build(eq, "3dof", geometric=False)
     np.testing.assert_allclose(modes(model).frequencies_hz, hand, rtol=1e-10)
@@ -177,12 +214,12 @@ def test_4dof_is_the_7dof_without_longitudinal_dofs_and_cushions(eq: Equilibrium
     np.testing.assert_array_equal(seven.M[sub], four.M)
 
 
-def test_paper_claim_3_mode_order_on_the_default_design(eq: Equilibrium) -> None:
+def test_paper_claim_3_mode_order_on_the_default_design(default_eq: Equilibrium) -> None:
     """MODEL.md §10 claim 3. Found: mode 1 pure roll (3.28 Hz), mode 2 heave-pitch in the
     opposite sense (node behind the CG), mode 3 in the same sense (node far ahead). Roll is
     lowest because the cushions' lateral lever (+-0.625 m) is short against the roll inertia,
     while pitch has +-9.6 m levers; the nose-heavy CG couples heave and pitch."""
-    result = modes(build(eq, "3dof"))
+    result = modes(build(default_eq, "3dof"))
     m1, m2, m3 = result.modes
     assert m1.energy["roll"] > 0.999 and m1.description == "pure roll"
     assert m2.sense == "opposite" and m2.description.startswith("heave–pitch")

@@ -5,8 +5,10 @@ the element stiffnesses and damping are those of the nonlinear force laws linear
 operating point. A view is a function registered under a name; adding one (a 6-DOF body with
 magnets, say) means writing one more such function and nothing else.
 
-Positions are in the design frame (x forward, y left, z up; cushion faces at z = 0). The
-generalised coordinates are displacements from the equilibrium, each body's at its own CG.
+Positions are in the design frame (x forward, y left, z up; cushion faces at z = 0), moved
+with the pod to its equilibrium attitude (heave, pitch, roll as a small rigid motion about the
+whole-pod CG), so lever arms are those of the equilibrium configuration. The generalised
+coordinates are displacements from the equilibrium, each body's at its own CG.
 """
 
 from __future__ import annotations
@@ -85,23 +87,32 @@ def _time_constants(eq: Equilibrium) -> dict[str, float]:
     return out
 
 
+def placed(eq: Equilibrium, point: np.ndarray) -> np.ndarray:
+    """A design-frame point of the pod moved to the equilibrium: p + u + omega x (p - cg)."""
+    cg = eq.parts.mass.cg
+    omega = np.array([eq.roll, eq.pitch, 0.0])
+    p = np.asarray(point, dtype=float)
+    return p + np.array([0.0, 0.0, eq.heave]) + np.cross(omega, p - cg)
+
+
 def _cushions(eq: Equilibrium, body: str) -> list[Element]:
     cg = eq.parts.mass.cg
-    return [Element(c.name, "cushion", body, np.array([c.x + cg[0], c.y + cg[1], 0.0]), Z_AXIS,
-                    c.stiffness, c.damping, preload=c.force, gap=c.gap)
+    return [Element(c.name, "cushion", body, placed(eq, np.array([c.x + cg[0], c.y + cg[1], 0.0])),
+                    Z_AXIS, c.stiffness, c.damping, preload=c.force, gap=c.gap)
             for c in eq.cushions]
 
 
 def _module_points(eq: Equilibrium) -> dict[str, np.ndarray]:
     from podsim.massprops import module_y
 
-    return {m.name: np.array([m.x, module_y(eq.design, m.name), m.z]) for m in eq.design.modules}
+    return {m.name: placed(eq, np.array([m.x, module_y(eq.design, m.name), m.z]))
+            for m in eq.design.modules}
 
 
 def _array_point(eq: Equilibrium, i: int) -> np.ndarray:
     el = eq.parts.magnets[i]
     mod = next(m for m in eq.design.modules if m.name == el.module)
-    return np.array([mod.x, el.y + eq.parts.mass.cg[1], mod.z])
+    return placed(eq, np.array([mod.x, el.y + eq.parts.mass.cg[1], mod.z]))
 
 
 def _drive_loads(eq: Equilibrium, body_of: dict[str, str]) -> list[Load]:
@@ -144,7 +155,7 @@ def three_dof(eq: Equilibrium, geometric: bool) -> LinearModel:
     direction is quasi-static: the drive force at the modules' height is a pitch moment.
     """
     mp = eq.parts.mass
-    pod = RigidBody("pod", mp.mass, mp.cg, mp.tensor)
+    pod = RigidBody("pod", mp.mass, placed(eq, mp.cg), mp.tensor)
     dofs = [Dof("heave", "pod", "z"), Dof("pitch", "pod", "ry"), Dof("roll", "pod", "rx")]
     elements = _cushions(eq, "pod")
     for i, (el, res) in enumerate(zip(eq.parts.magnets, eq.magnets, strict=True)):
@@ -163,7 +174,7 @@ def _half_vehicle(eq: Equilibrium, geometric: bool, longitudinal: bool, cushions
     front, rear = _front_rear(eq)
     pts = _module_points(eq)
     mods = {m.name: m for m in eq.design.modules}
-    body = RigidBody("body", mp.body_mass, mp.body_cg, np.diag(mp.body_inertia))
+    body = RigidBody("body", mp.body_mass, placed(eq, mp.body_cg), np.diag(mp.body_inertia))
     bodies = [body] + [RigidBody(n, mods[n].mass, pts[n], point_inertia(0.0, np.zeros(3)))
                        for n in (front, rear)]
     dofs = [Dof("body_heave", "body", "z"), Dof("body_pitch", "body", "ry"),
