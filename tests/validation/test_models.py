@@ -225,3 +225,29 @@ def test_paper_claim_3_mode_order_on_the_default_design(default_eq: Equilibrium)
     assert m2.sense == "opposite" and m2.description.startswith("heave–pitch")
     assert m3.sense == "same" and m3.description.startswith("heave–pitch")
     assert m2.node_x_m is not None and m2.node_x_m < 0
+
+
+def test_quasi_static_cushion_laws_hold_at_the_body_modes(default_eq: Equilibrium) -> None:
+    """The linear models use each cushion's static stiffness and low-frequency damping. The
+    plenum's pressure dynamics give the exact dynamic stiffness K(i omega) (validated against
+    the nonlinear two-volume ODE in test_cushion_damping.py). Re-assembling the 3-DOF stiffness
+    with Re K(i omega_n) at each mode's own frequency moves that mode by less than 1e-3
+    (Re K / k - 1 is 5e-4 at 4 Hz, 1.2e-2 at 20 Hz), so no pressure states are needed for the
+    body modes."""
+    eq = default_eq
+    model = build(eq, "3dof")
+    result = modes(model)
+    cushion_rows = [i for i, el in enumerate(model.elements) if el.kind == "cushion"]
+    for mode in result.modes:
+        s = 2j * math.pi * mode.frequency_hz
+        k = model.K.copy()
+        for i in cushion_rows:
+            c = eq.parts.cushions[i]
+            res = eq.cushions[i]
+            dyn = complex(np.asarray(c.model.dynamic_stiffness(
+                c.supply_pressure, res.gap, eq.parts.ambient, s)).reshape(-1)[0])
+            row = model.rows[i]
+            k += (dyn.real - res.stiffness) * np.outer(row, row)
+        w2 = np.linalg.eigvals(np.linalg.solve(model.M, k)).real
+        f_dyn = math.sqrt(w2[np.argmin(np.abs(w2 - (2 * math.pi * mode.frequency_hz) ** 2))])
+        assert f_dyn / (2 * math.pi) == pytest.approx(mode.frequency_hz, rel=1e-3)
