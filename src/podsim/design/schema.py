@@ -267,7 +267,12 @@ class Magnet(Strict):
 
 
 class Drive(Strict):
-    """Longitudinal drive: force-driven (default) or coupled to the guideway (MODEL.md §7)."""
+    """Longitudinal drive: force-driven (default) or coupled to the guideway (MODEL.md §7).
+
+    ``front_share`` of the drive force (force-driven) or of the drive's ``stiffness`` and
+    ``damping`` (coupled: the whole pod's values, a spring-damper from each module to the
+    guideway) goes to the front module, the rest to the rear.
+    """
 
     mode: Literal["force", "coupled"]
     front_share: Fraction
