@@ -128,7 +128,7 @@ def test_3dof_stiffness_is_the_derivative_of_the_nonlinear_forces(eq: Equilibriu
     the stiffnesses by ~ dh/h ~ 4e-5. Measured worst column error: 2.3e-7 (default pod),
     2.1e-5 (asymmetric pod); tolerance 1e-4 of each column's largest entry. Lever arms taken
     in the reference instead of the equilibrium attitude would miss by 3.4e-5 and 2.4e-4, and
-    without the geometric term the roll entry would be off by W z_face / K_roll ~ 3 %."""
+    without the geometric term the roll entry would be off by W z_face / K_roll ~ 2.3 %."""
     model = build(eq, "3dof")
     steps = np.array([1e-7, 1e-8, 1e-8])
     k_fd = np.zeros((3, 3))
