@@ -31,9 +31,11 @@ def main() -> None:
     args = parser.parse_args()
     repeat = 3 if args.quick else 20
 
+    from podsim.analysis.modal import modes
     from podsim.design import load
     from podsim.elements import elements
     from podsim.equilibrium import solve
+    from podsim.models.views import build
     from podsim.sizing import size
 
     intent = load("industrial-pod")
@@ -42,10 +44,14 @@ def main() -> None:
     c0 = parts.cushions[0]
     gaps = np.array([c.ref_gap for c in parts.cushions])
 
+    eq = solve(design)
+    model7 = build(eq, "7dof")
     base = _time(lambda: c0.model.evaluate(c0.supply_pressure, gaps, parts.ambient), repeat * 5)
     cases = {
         "size(intent)": lambda: size(intent),  # type: ignore[arg-type]
         "equilibrium.solve(design)": lambda: solve(design),
+        "build(eq, '7dof')": lambda: build(eq, "7dof"),
+        "modes(7dof model)": lambda: modes(model7),
     }
     results = {"baseline_s": base, "baseline": "20-cushion vectorised evaluate"}
     for name, func in cases.items():

@@ -161,3 +161,31 @@ def test_geometric_stiffness_is_the_hessian_of_a_turning_preload(direction: np.n
                           ) / (4 * h * h)
     got = geometric_stiffness(el, {"b": b}, dofs)
     np.testing.assert_allclose(got, hess, rtol=1e-6, atol=1e-6 * preload)
+
+
+def test_a_new_view_needs_only_a_registered_builder(design: object) -> None:
+    """Extensibility: a view registered from outside the package (here a heave-only pod) is
+    built, analysed and described by the existing code without changes elsewhere."""
+    from podsim.design import Design
+    from podsim.equilibrium import Equilibrium
+    from podsim.models import views
+
+    assert isinstance(design, Design)
+
+    def heave_only(eq: Equilibrium, geometric: bool) -> object:
+        mp = eq.parts.mass
+        pod = RigidBody("pod", mp.mass, mp.cg, mp.tensor)
+        els = [Element(c.name, "cushion", "pod", mp.cg, Z_AXIS, c.stiffness, c.damping)
+               for c in eq.cushions]
+        return assemble("heave-only", [pod], [Dof("heave", "pod", "z")], els, [], 0, {})
+
+    views.register("heave-only", "test view")(heave_only)  # type: ignore[arg-type]
+    try:
+        model = views.build(design, "heave-only")
+        k_total = sum(el.stiffness for el in model.elements)
+        f = modes(model).modes[0]
+        assert f.frequency_hz == pytest.approx(math.sqrt(k_total / model.M[0, 0]) / (2 * math.pi),
+                                               rel=RTOL)
+        assert f.description == "pure heave"
+    finally:
+        del views.VIEWS["heave-only"]
