@@ -1,8 +1,8 @@
 """The main job: every analysis podsim has, on one design, written to one folder.
 
 Everything is computed before anything is written, so a bad design leaves no partial output.
-Today the study runs the sizing and the static equilibrium; the modal analysis, maneuvers and the
-HTML report join it as they are built (see the issues).
+Today the study runs the sizing, the static equilibrium and the 3-DOF and 7-DOF modes; the
+maneuvers and the HTML report join it as they are built (see the issues).
 """
 
 from __future__ import annotations
@@ -21,13 +21,15 @@ from podsim.errors import DesignError, Problem
 
 
 def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
+    from podsim.analysis.modal import modes
     from podsim.cli import _jsonable, load_explicit
     from podsim.design import design_hash, dumps
     from podsim.equilibrium import solve
+    from podsim.models.views import build
     from podsim.sizing import report
 
     con = console or Console(quiet=True)
-    steps = ["load and size", "sizing report", "static equilibrium", "write results"]
+    steps = ["load and size", "sizing report", "static equilibrium", "modes", "write results"]
     with con.status("") as status:
         status.update(f"[1/{len(steps)}] {steps[0]}")
         explicit, intent = load_explicit(design)
@@ -35,15 +37,20 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
         rep = report(explicit, intent)
         sizing = rep.to_dict()
         status.update(f"[3/{len(steps)}] {steps[2]}")
-        eq = solve(explicit).to_dict()
+        equilibrium = solve(explicit)
+        eq = equilibrium.to_dict()
+        status.update(f"[4/{len(steps)}] {steps[3]}")
+        modal = {view: modes(build(equilibrium, view)).to_dict() for view in ("3dof", "7dof")}
         summary = {
             "podsim_version": __version__,
             "design": {"name": explicit.name, "sha256": design_hash(explicit),
                        "source": design},
             "sizing": sizing,
             "equilibrium": eq,
+            "modes": {view: data["modes"] for view, data in modal.items()},
+            "modal_analysis": modal,
         }
-        status.update(f"[4/{len(steps)}] {steps[3]}")
+        status.update(f"[5/{len(steps)}] {steps[4]}")
         files = {
             "design.toml": dumps(explicit),
             "summary.json": json.dumps(_jsonable(summary), indent=2) + "\n",
@@ -107,7 +114,17 @@ def _markdown(summary: dict[str, Any], rows: list[Any]) -> str:
             f"| {el['name']} | {el['kind']} | {el['x_m']:.3f} | {el['y_m']:.3f} | "
             f"{el['gap_m'] * 1e3:.4f} | {el['force_N']:.1f} | {el['stiffness_N_per_m']:.4g} | "
             f"{el['damping_N_s_per_m']:.4g} |")
-    warnings = list(dict.fromkeys(s.get("warnings", []) + e.get("warnings", [])))
+    for view, data in summary["modal_analysis"].items():
+        lines += ["", f"## Modes: {view}", "",
+                  "| # | f [Hz] | zeta | " + " | ".join(data["dofs"]) + " | description |",
+                  "|---" * (len(data["dofs"]) + 4) + "|"]
+        for m in data["modes"]:
+            zeta = "-" if m["damping_ratio"] is None else f"{m['damping_ratio']:.4f}"
+            shape = " | ".join(f"{m['shape'][d]:+.3f}" for d in data["dofs"])
+            lines.append(f"| {m['number']} | {m['frequency_hz']:.4g} | {zeta} | {shape} | "
+                         f"{m['description']} |")
+    modal_warnings = [w for data in summary["modal_analysis"].values() for w in data["warnings"]]
+    warnings = list(dict.fromkeys(s.get("warnings", []) + e.get("warnings", []) + modal_warnings))
     if warnings:
         lines += ["", "## Warnings", ""] + [f"- {w}" for w in warnings]
     return "\n".join(lines) + "\n"

@@ -96,6 +96,9 @@ def test_study_writes_its_files(tmp_path: Path) -> None:
     assert summary["design"]["name"] == "industrial-pod"
     assert len(summary["design"]["sha256"]) == 64
     assert summary["equilibrium"]["residual"]["force_over_weight"] < 1e-9
+    assert [len(summary["modes"][v]) for v in ("3dof", "7dof")] == [3, 7]
+    assert summary["modes"]["3dof"][0]["description"] == "pure roll"
+    assert "## Modes: 7dof" in (tmp_path / "run" / "report.md").read_text()
 
 
 def test_off_design_speed() -> None:

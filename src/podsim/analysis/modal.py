@@ -103,6 +103,7 @@ def undamped(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
     for j in range(vecs.shape[1]):
         k = int(np.argmax(np.abs(vecs[:, j])))
         vecs[:, j] = vecs[:, j] / vecs[k, j]
+    vecs[np.abs(vecs) < 1e-12] = 0.0  # round-off in freedoms a mode does not move
     return w2, vecs
 
 
