@@ -5,7 +5,7 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 OUT ?= results
 
-.PHONY: study test lint bench clean
+.PHONY: study test lint bench clean system-deps
 
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,7 +20,16 @@ lint: $(BIN)/.installed
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/mypy
 
-test: lint
+# System packages the tests use: OpenFOAM (Debian's `openfoam`) for the CFD tests. Installed
+# where we are root with apt-get; elsewhere the tests that need it skip and say why.
+system-deps:
+	@if command -v blockMesh >/dev/null 2>&1; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+		echo "installing openfoam (apt-get)"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openfoam >/dev/null; \
+	else echo "note: OpenFOAM is absent and cannot be installed here; CFD tests will skip"; fi
+
+test: lint system-deps
 	$(BIN)/python -m pytest
 	$(BIN)/python benchmarks/run.py --quick > /dev/null
 
