@@ -192,6 +192,26 @@ def _at_speed(explicit: Any, speed: str | None) -> Any:
         raise DesignError(Problem("--speed", speed, rule)) from None
 
 
+def _with_changes(explicit: Any, settings: list[str] | None) -> Any:
+    """The design with ``--set PATH=VALUE`` changes (values as JSON, else as text, so unit
+    strings such as '5 MN/m' work)."""
+    if not settings:
+        return explicit
+    changes: dict[str, object] = {}
+    for item in settings:
+        path, sep, raw = item.partition("=")
+        if not sep or not path.strip():
+            raise DesignError(Problem("--set", item, "must be PATH=VALUE, e.g. drive.mode=coupled"))
+        try:
+            changes[path.strip()] = json.loads(raw)
+        except json.JSONDecodeError:
+            changes[path.strip()] = raw.strip()
+    return explicit.replace(changes)
+
+
+SetOpt = Annotated[list[str] | None, typer.Option(
+    "--set", help="Change a field of the explicit design: PATH=VALUE, e.g. "
+                  "--set drive.mode=coupled --set 'drive.stiffness=5 MN/m'. Repeatable.")]
 SpeedOpt = Annotated[str | None, typer.Option(
     "--speed", help="Off-design speed, e.g. '100 km/h' (default: the design's).")]
 
@@ -202,11 +222,12 @@ def equilibrium_cmd(
     design: DesignArg = DEFAULT_DESIGN,
     as_json: JsonOpt = False,
     speed: SpeedOpt = None,
+    settings: SetOpt = None,
 ) -> None:
     """Static equilibrium with the nonlinear force laws, and each element's linearisation."""
     from podsim.equilibrium import solve
 
-    eq = solve(_at_speed(load_explicit(design)[0], speed))
+    eq = solve(_at_speed(_with_changes(load_explicit(design)[0], settings), speed))
     data = eq.to_dict()
     if as_json:
         print_json(data)
@@ -221,6 +242,7 @@ def modes_cmd(
     model: Annotated[str, typer.Option("--model", help="View: 3dof, 4dof or 7dof.")] = "3dof",
     as_json: JsonOpt = False,
     speed: SpeedOpt = None,
+    settings: SetOpt = None,
     geometric: Annotated[bool, typer.Option(
         "--geometric/--no-geometric",
         help="Include the stiffness of the static forces turning with the body.")] = True,
@@ -229,8 +251,8 @@ def modes_cmd(
     from podsim.analysis.modal import modes
     from podsim.models.views import build
 
-    result = modes(build(_at_speed(load_explicit(design)[0], speed), model,
-                         geometric=geometric))
+    explicit = _at_speed(_with_changes(load_explicit(design)[0], settings), speed)
+    result = modes(build(explicit, model, geometric=geometric))
     data = result.to_dict()
     if as_json:
         print_json(data)

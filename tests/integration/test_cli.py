@@ -162,3 +162,16 @@ def test_modes_rejects_an_unknown_view() -> None:
     res = podsim("modes", "--model", "5dof")
     assert res.returncode == 2
     assert "model = '5dof'" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_set_changes_the_design_for_one_run() -> None:
+    res = podsim("modes", "--model", "7dof", "--json", "--set", "drive.mode=coupled",
+                 "--set", "drive.stiffness=5 MN/m", "--set", "drive.damping=100 kN s/m")
+    assert res.returncode == 0, res.stderr
+    first = json.loads(res.stdout)["modes"][0]
+    assert not first["rigid"] and first["description"] == "pure body surge"
+    for bad, where in ((["--set", "drive"], "--set = 'drive'"),
+                       (["--set", "cushions[99].gap=1 mm"], "cushions[99].gap"),
+                       (["--set", "drive.mode=coupled"], "needs stiffness and damping")):
+        res = podsim("equilibrium", *bad)
+        assert res.returncode == 2 and where in res.stderr and "Traceback" not in res.stderr

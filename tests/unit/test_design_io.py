@@ -240,3 +240,12 @@ def test_overlapping_arrays(intent: Intent) -> None:
     with pytest.raises(DesignError, match="arrays overlap") as exc:
         from_dict(data)
     assert "magnets.lateral_y" in _fields(exc)
+
+
+def test_replace_with_a_path_that_does_not_exist_names_it(design: Design) -> None:
+    for path in ("cushions[99].gap", "body.cg.x.y", "nothing.here"):
+        with pytest.raises(DesignError) as info:
+            design.replace({path: 1.0})
+        assert info.value.problems[0].field == path
+    with pytest.raises(DesignError, match="unknown key"):
+        design.replace({"drive.bogus": 1})

@@ -178,7 +178,12 @@ def replace_fields(obj: Design | Intent, changes: dict[str, object]) -> Design |
     """Apply dotted-path changes (``{"body.cg.x": 0.5, "cushions[3].gap": "1 mm"}``)."""
     data = to_dict(obj)
     for path, value in changes.items():
-        _set_path(data, path, value)
+        try:
+            _set_path(data, path, value)
+        except (KeyError, IndexError, TypeError, ValueError):
+            kind = "design" if isinstance(obj, Design) else "intent"
+            raise DesignError(Problem(path, value, f"is not a field of the {kind}"),
+                              obj.name) from None
     return from_dict(data, f"{obj.name} (modified)")
 
 
@@ -192,4 +197,4 @@ def _set_path(data: Any, path: str, value: object) -> None:
     node = data
     for part in parts[:-1]:
         node = node[part]
-    node[parts[-1]] = value
+    node[parts[-1]] = value  # a new key is judged by validation (unknown keys are errors)
