@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 import numpy as np
@@ -39,6 +40,18 @@ def pad_model(pad: PlenumGeometry | ThinFilmGeometry | MapGeometry, tube: Tube) 
         return PlenumCushion(**_kwargs(pad, PlenumCushion))
     if isinstance(pad, ThinFilmGeometry):
         return ThinFilmPad(**_kwargs(pad, ThinFilmPad))
+    if pad.table is not None:
+        # A shipped CFD map, refitted at the pad's degree; valid only at its own tube pressure.
+        from podsim.cfd.liftmap import shipped_table
+
+        shipped = shipped_table(pad.table)
+        if not math.isclose(shipped["ambient_pressure"], tube.pressure, rel_tol=1e-9):
+            raise ValueError(
+                f"table {pad.table!r} was computed at a tube pressure of "
+                f"{shipped['ambient_pressure']:g} Pa, the design's tube is at {tube.pressure:g} Pa"
+            )
+        return CushionMap.from_dict({**shipped, "degree": pad.degree})
+    assert pad.points is not None  # the schema requires points or table
     table = np.asarray(pad.points, dtype=float)
     return CushionMap.fit(
         table[:, 0], table[:, 1], table[:, 2], ambient_pressure=tube.pressure, degree=pad.degree

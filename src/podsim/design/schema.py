@@ -154,15 +154,30 @@ class ThinFilmGeometry(Strict):
 
 
 class MapGeometry(Strict):
-    """A fitted lift map F(p_s, h) from tabulated points (MODEL.md §3b)."""
+    """A fitted lift map F(p_s, h) from tabulated points (MODEL.md §3b).
+
+    The table is either given inline (``points``) or named (``table``): a map shipped with
+    podsim from its own OpenFOAM runs (``"cfd-circle"``: the paper's circular plenum cushion,
+    ``"cfd-film"``: the centrally fed thin film; :mod:`podsim.cfd.liftmap`), fitted at
+    ``degree`` and valid at the tube pressure it was computed for.
+    """
 
     type: Literal["map"]
     radius: PosLength
     #: Rows of [supply pressure Pa (absolute), gap m, lift N].
-    points: list[Annotated[list[float], Field(min_length=3, max_length=3)]] = Field(min_length=6)
+    points: (
+        list[Annotated[list[float], Field(min_length=3, max_length=3)]] | None
+    ) = Field(default=None, min_length=6)
+    table: Literal["cfd-circle", "cfd-film"] | None = None
     degree: Annotated[StrictInt, Ge(1), Le(4)]
     #: A map carries no volume information, so its damping must be stated [N s/m].
     damping: NonNegDamping
+
+    @model_validator(mode="after")
+    def _one_table(self) -> MapGeometry:
+        if (self.points is None) == (self.table is None):
+            raise ValueError("give exactly one of points (inline rows) or table (a shipped map)")
+        return self
 
     @property
     def footprint_radius(self) -> float:
