@@ -16,12 +16,14 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
+from podsim.cfd.cli import app as cfd_app
 from podsim.errors import DesignError, PodsimError, Problem, SolverError
 
 app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
                   no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
 design_app = typer.Typer(help="Design files: show, validate, size.", no_args_is_help=True)
 app.add_typer(design_app, name="design")
+app.add_typer(cfd_app, name="cfd")
 
 # Wide tables when piped (rich would fold them to 80 columns).
 out = Console(width=None if sys.stdout.isatty() else 140)

@@ -225,16 +225,27 @@ def _pad_models(d: Design) -> tuple[dict[str, Any], list[Problem]]:
             with np.errstate(all="ignore"):
                 models[name] = pad_model(pad, d.tube)
         except (ValueError, ArithmeticError) as exc:
-            field = f"pads.{name}.points" if pad.type == "map" else f"pads.{name}"
-            out.append(Problem(field, "<table>" if pad.type == "map" else pad.type, str(exc)))
+            if pad.type == "map":
+                field, value = ((f"pads.{name}.table", pad.table) if pad.table is not None
+                                else (f"pads.{name}.points", "<table>"))
+            else:
+                field, value = f"pads.{name}", pad.type
+            out.append(Problem(field, value, str(exc)))
     return models, out
 
 
+def _smallest_gap(model: Any, default: float) -> float:
+    from podsim.forces.cushion_map import CushionMap
+
+    return float(model.h_range[0]) if isinstance(model, CushionMap) else default
+
+
 def _design_levitation(d: Design) -> list[Problem]:
-    """Can the pod carry its weight at all? The rigid pod is lowered until its lowest cushion
-    is at the smallest gap the models cover (``GAP_RANGE[0]``); the total lift there (cushions
-    at their gaps, arrays on their loaded links) is the largest heave alone can give, since every
-    lift falls with the gap. Less than the weight: no equilibrium exists."""
+    """Can the pod carry its weight at all? The rigid pod is lowered until a cushion reaches
+    the smallest gap its model covers (``GAP_RANGE[0]``, or a fitted map's smallest tabulated
+    gap: a fit says nothing below its table); the total lift there (cushions at their gaps,
+    arrays on their loaded links) is the largest heave alone can give, since every lift falls
+    with the gap. Less than the weight: no equilibrium exists."""
     from podsim.elements import elements
     from podsim.equilibrium import array_static
     from podsim.errors import SolverError
@@ -247,7 +258,8 @@ def _design_levitation(d: Design) -> list[Problem]:
     try:
         with np.errstate(all="ignore"):
             parts = elements(d)
-            z = GAP_RANGE[0] - min(c.ref_gap for c in parts.cushions)
+            z = max(_smallest_gap(c.model, GAP_RANGE[0]) - c.ref_gap for c in parts.cushions)
+            lowest = min(c.ref_gap + z for c in parts.cushions)
             lift = 0.0
             for c in parts.cushions:
                 lift += float(c.model.evaluate(c.supply_pressure, c.ref_gap + z,
@@ -264,7 +276,7 @@ def _design_levitation(d: Design) -> list[Problem]:
     if not math.isfinite(lift) or lift <= weight:
         return [Problem("pads", {k: p.supply_pressure for k, p in d.pads.items()},
                         f"the design cannot levitate at any gap: lowered until a cushion gap is "
-                        f"{GAP_RANGE[0]:g} m it lifts {lift:.6g} N, less than its weight "
+                        f"{lowest:g} m it lifts {lift:.6g} N, less than its weight "
                         f"{weight:.6g} N (raise the supply pressure or the speed)")]
     return []
 
