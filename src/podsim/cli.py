@@ -3,14 +3,12 @@
 from __future__ import annotations
 
 import json
-import math
 import sys
 from collections.abc import Callable
 from functools import wraps
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
 
-import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -18,6 +16,7 @@ from rich.text import Text
 
 from podsim.cfd.cli import app as cfd_app
 from podsim.errors import DesignError, PodsimError, Problem, SolverError
+from podsim.jsonsafe import dumps
 
 app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
                   no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
@@ -60,25 +59,8 @@ def _fail(prefix: str, exc: Exception) -> None:
     err.print(Text.assemble((prefix, "bold red"), str(exc)), highlight=False)
 
 
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, np.bool_):
-        return bool(value)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, float | np.floating):
-        f = float(value)
-        return f if math.isfinite(f) else None
-    return value
-
-
 def print_json(data: Any) -> None:
-    sys.stdout.write(json.dumps(_jsonable(data), indent=2) + "\n")
+    sys.stdout.write(dumps(data))
 
 
 def _fmt(value: Any) -> str:

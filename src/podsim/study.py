@@ -7,7 +7,6 @@ maneuvers and the HTML report join it as they are built (see the issues).
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import tempfile
@@ -18,11 +17,12 @@ from rich.console import Console
 
 from podsim import __version__
 from podsim.errors import DesignError, Problem
+from podsim.jsonsafe import dumps as dumps_json
 
 
 def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
     from podsim.analysis.modal import modes
-    from podsim.cli import _jsonable, load_explicit
+    from podsim.cli import load_explicit
     from podsim.design import design_hash, dumps
     from podsim.equilibrium import solve
     from podsim.models.views import build
@@ -53,7 +53,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
         status.update(f"[5/{len(steps)}] {steps[4]}")
         files = {
             "design.toml": dumps(explicit),
-            "summary.json": json.dumps(_jsonable(summary), indent=2) + "\n",
+            "summary.json": dumps_json(summary),
             "report.md": _markdown(summary, rep.rows),
         }
         _write_all(out_dir, files)

@@ -7,8 +7,6 @@ a message naming the option, the value and the rule; a missing OpenFOAM exits wi
 
 from __future__ import annotations
 
-import json
-import math
 import shlex
 import sys
 from collections.abc import Callable
@@ -23,6 +21,7 @@ from rich.table import Table
 from rich.text import Text
 
 from podsim.errors import DesignError, PodsimError, Problem
+from podsim.jsonsafe import dumps, write_atomic
 
 app = typer.Typer(help="Air-cushion CFD with OpenFOAM (MODEL.md §3c).", no_args_is_help=True,
                   add_completion=False, pretty_exceptions_enable=False)
@@ -123,21 +122,8 @@ def _geometry(design: str) -> Any:
     return pads[0], explicit.tube
 
 
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def _write_json(path: Path, data: Any) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(_jsonable(data), indent=1) + "\n")
-    tmp.replace(path)
+    write_atomic(path, data)
 
 
 @app.command("case")
@@ -179,7 +165,7 @@ def case_cmd(
     if out_path is not None:
         _write_json(out_path, data)
     if as_json:
-        sys.stdout.write(json.dumps(_jsonable(data), indent=2) + "\n")
+        sys.stdout.write(dumps(data))
         return
     table = Table(title=f"{spec.label}: {res.status}")
     table.add_column("quantity")
@@ -250,7 +236,7 @@ def map_cmd(
     if out_path is not None:
         _write_json(out_path, doc)
     if as_json:
-        sys.stdout.write(json.dumps(_jsonable(doc), indent=2) + "\n")
+        sys.stdout.write(dumps(doc))
         return
     _print_map(report)
 

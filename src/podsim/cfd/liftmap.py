@@ -28,6 +28,7 @@ from podsim.cfd.plenum_case import PlenumCase
 from podsim.cfd.runner import CaseResult, CaseSpec
 from podsim.forces.cushion_map import CushionMap
 from podsim.forces.gas import Ambient
+from podsim.jsonsafe import write_atomic
 
 #: Default grid: the industrial pod's supply at trim is 9.58 kPa and its cushion gaps at
 #: equilibrium 0.74-1.24 mm; 6-14 kPa x 0.5-1.5 mm brackets both with a margin on each side
@@ -357,25 +358,9 @@ def _git_commit() -> str:
     return out.stdout.strip() or "unknown"
 
 
-def _clean(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_clean(v) for v in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def write_map(report: MapReport, path: Path) -> Path:
     """Write the report as JSON atomically (a temporary file renamed into place)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(_clean(report.to_dict()), indent=1) + "\n")
-    tmp.replace(path)
-    return path
+    return write_atomic(path, report.to_dict())
 
 
 def shipped_document(name: str = "cfd-circle") -> dict[str, Any]:

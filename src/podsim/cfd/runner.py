@@ -41,6 +41,7 @@ from typing import Any, Literal
 import numpy as np
 
 from podsim.cfd.foam import foam_version, parse_log, run_utility
+from podsim.jsonsafe import plain
 
 Status = Literal["converged", "unconverged", "failed"]
 #: Bump when the case files written for the same parameters change (invalidates the cache).
@@ -170,7 +171,7 @@ class CaseResult:
     def to_dict(self) -> dict[str, Any]:
         d = asdict(self)
         d.pop("cached")
-        return _finite(d)
+        return plain(d)
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> CaseResult:
@@ -178,19 +179,6 @@ class CaseResult:
                               if k != "cached"}
         kw["case_dir"] = d.get("case_dir")
         return cls(**kw)
-
-
-def _finite(value: Any) -> Any:
-    """JSON-safe copy: non-finite floats become None, numpy scalars plain Python."""
-    if isinstance(value, dict):
-        return {str(k): _finite(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_finite(v) for v in value]
-    if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _thin(values: Sequence[float], n: int = 200) -> list[float]:

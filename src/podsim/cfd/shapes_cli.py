@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import datetime
 import json
-import math
 import platform
 import shlex
 import sys
@@ -18,6 +17,7 @@ from typing import Annotated, Any
 import typer
 
 from podsim.errors import DesignError, Problem
+from podsim.jsonsafe import plain
 
 #: The command that regenerates the shipped ``data/shapes.json`` (run from the repo root).
 REGENERATE = (
@@ -59,16 +59,6 @@ def _own_args(argv: list[str]) -> list[str]:
     if len(argv) >= 2 and argv[:2] == ["cfd", "shapes"]:
         return argv[2:]
     return argv
-
-
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {k: _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def _regime(rows: list[dict[str, Any]]) -> str:
@@ -194,7 +184,7 @@ def shapes(
         "regenerate": REGENERATE,
         "generated": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
     }
-    result = _jsonable(result)
+    result = plain(result)
     if out is not None:
         out.parent.mkdir(parents=True, exist_ok=True)
         out.write_text(json.dumps(result, indent=1) + "\n")

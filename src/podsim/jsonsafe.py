@@ -1,0 +1,43 @@
+"""JSON-safe copies of results: one place for how podsim writes numbers to JSON."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+def plain(value: Any) -> Any:
+    """A copy with plain Python types: arrays become lists, numpy scalars Python numbers, and
+    non-finite floats None (JSON has no NaN or infinity)."""
+    if isinstance(value, dict):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return plain(value.tolist())
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, float | np.floating):
+        f = float(value)
+        return f if math.isfinite(f) else None
+    return value
+
+
+def dumps(value: Any, indent: int = 2) -> str:
+    return json.dumps(plain(value), indent=indent) + "\n"
+
+
+def write_atomic(path: Path, value: Any, indent: int = 1) -> Path:
+    """Write JSON to a temporary file next to ``path``, then rename it into place."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(dumps(value, indent), encoding="utf-8")
+    tmp.replace(path)
+    return path
