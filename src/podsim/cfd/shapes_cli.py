@@ -26,17 +26,10 @@ REGENERATE = (
 
 
 def _quantity(option: str, value: str | None, kind: str) -> float | None:
-    from podsim.units import parse_quantity
+    """A positive quantity from an option, or None when the option was not given."""
+    from podsim.cfd.cli import _quantity as positive
 
-    if value is None:
-        return None
-    try:
-        number = parse_quantity(value, kind)
-    except ValueError as exc:
-        raise DesignError(Problem(option, value, str(exc))) from None
-    if not number > 0.0:
-        raise DesignError(Problem(option, value, f"must be a {kind} > 0"))
-    return number
+    return None if value is None else positive(option, value, kind)
 
 
 def _git() -> str:
