@@ -43,7 +43,7 @@ _T = "[0 0 0 1 0 0 0]"
 
 def _common_files(
     case: Path, spec: _Axisym, functions: dict[str, Any], central: bool = False,
-    max_co: float = 0.1, relax: float = 0.7,
+    max_co: float = 0.1, relax: float = 0.7, p_solver: dict[str, Any] | None = None,
 ) -> None:
     mu = Ambient(spec.p_ambient, spec.temperature).viscosity
     foam.write_air_thermo(case, mu, density_based=central)
@@ -58,7 +58,8 @@ def _common_files(
         return
     foam.write_control(case, end_iterations=spec.iterations, functions=functions)
     foam.write_schemes(case)
-    foam.write_solution(case, residual=spec.residual, relax_u=relax, relax_h=relax)
+    foam.write_solution(case, residual=spec.residual, relax_u=relax, relax_h=relax,
+                        p_solver=p_solver)
 
 
 def _boundary(patch_types: dict[str, str], spec: _Axisym) -> dict[str, dict[str, dict[str, Any]]]:
@@ -180,13 +181,17 @@ class _Axisym(CaseSpec):
         foam.write_field(case / "0" / "U", _U, np.zeros(3), bc["U"])
         foam.write_field(case / "0" / "T", _T, self.temperature, bc["T"])
 
-    def _write_initial(self, case: Path, p: np.ndarray, u: np.ndarray, types: dict[str, str]
-                       ) -> None:
+    def _write_initial(self, case: Path, p: np.ndarray, u: np.ndarray, types: dict[str, str],
+                       t: np.ndarray | None = None, cap: bool = True) -> None:
+        """Per-cell initial p and U (|U| capped at ``u_cap`` unless ``cap`` is False) and,
+        if given, T."""
         bc = _boundary({**types, "back": "wedge", "front": "wedge"}, self)
         speed = np.linalg.norm(u, axis=1)
         scale = np.where(speed > self.u_cap, self.u_cap / np.maximum(speed, 1e-30), 1.0)
         foam.write_field(case / "0" / "p", _P, p, bc["p"])
-        foam.write_field(case / "0" / "U", _U, u * scale[:, None], bc["U"])
+        foam.write_field(case / "0" / "U", _U, u * scale[:, None] if cap else u, bc["U"])
+        if t is not None:
+            foam.write_field(case / "0" / "T", _T, t, bc["T"])
 
     def _avg(self, case: Path, name: str) -> tuple[float, np.ndarray]:
         d = foam.read_surface_values(case, name)
@@ -197,6 +202,10 @@ class _Axisym(CaseSpec):
         d = foam.read_surface_values(case, name)
         return float(d["sum(phi)"][-1]) * self.factor
 
+
+#: Start-up guard limits (as the plenum case's defaults): |U| [m/s], (T_min, T_max) [K].
+_GUARD_U = 800.0
+_GUARD_T = (60.0, 450.0)
 
 _FILM_PATCHES = {"inlet": "inlet", "outlet": "outlet", "pad": "wall", "ground": "wall",
                  "dumpWall": "wall"}
@@ -219,6 +228,19 @@ class ThinFilmCase(_Axisym):
     n_gap: int = 4
     grading: float = 8.0
     dump: bool = False
+    #: Opt-in start-up guard of the plenum case (system/fvOptions: |U| <= 800 m/s,
+    #: 60 K <= T <= 450 K; docs/cfd.md) for the strongly supersonic film exits of the map at
+    #: large gaps; ``relax`` is the U/h under-relaxation (0.3 with the guard in the map).
+    #: Both enter :meth:`params` (the cache key) only when not at their defaults.
+    guard: bool = False
+    relax: float = 0.7
+
+    def params(self) -> dict[str, Any]:
+        d = asdict(self)
+        for name, default in (("guard", False), ("relax", 0.7)):
+            if d[name] == default:
+                del d[name]
+        return d
 
     @property
     def label(self) -> str:
@@ -261,7 +283,9 @@ class ThinFilmCase(_Axisym):
             "flow_inlet": foam.surface_average("inlet", ["phi"], "sum"),
             "flow_outlet": foam.surface_average("outlet", ["phi"], "sum"),
         }
-        _common_files(case_dir, self, functions)
+        _common_files(case_dir, self, functions, relax=self.relax)
+        if self.guard:
+            foam.write_limits(case_dir, u_max=_GUARD_U, t_min=_GUARD_T[0], t_max=_GUARD_T[1])
         self._write_fields(case_dir, self._types())
 
     def initialise(self, case_dir: Path, timeout: float) -> None:
@@ -292,5 +316,25 @@ class ThinFilmCase(_Axisym):
             lift_history=tuple(float(v) for v in f_hist),
             pressures={"pad": last, "exit": _cell_mean(
                 case_dir, lambda x, y: (x < big_r) & (y < self.gap))},
-            extra={"cells": float(self.grid().n_cells)},
+            extra={"cells": float(self.grid().n_cells), **self._guard_checks(case_dir)},
         )
+
+    def _guard_checks(self, case_dir: Path) -> dict[str, float]:
+        """With the guard: cells of the final field at the |U| or T limits (in the film
+        r < R and in all), the maximum |U| and the minimum T."""
+        t = foam.latest_time(case_dir)
+        cc = case_dir / "cellCentres.npy"
+        if not self.guard or t is None or not cc.exists():
+            return {}
+        u = foam.read_internal_field(case_dir / t / "U")
+        temp = foam.read_internal_field(case_dir / t / "T")
+        if u.ndim != 2 or temp.ndim != 1:
+            return {}
+        speed = np.linalg.norm(u, axis=1)
+        film = np.load(cc)[:, 0] < self.radius
+        clipped = (temp <= _GUARD_T[0] * (1 + 1e-6)) | (temp >= _GUARD_T[1] * (1 - 1e-6))
+        limited = speed >= _GUARD_U * (1 - 1e-6)
+        return {"u_max": float(speed.max()), "t_min": float(temp.min()),
+                "cells_t_clipped": float(clipped.sum()),
+                "cells_t_clipped_in_film": float((clipped & film).sum()),
+                "cells_u_limited": float(limited.sum())}

@@ -39,6 +39,8 @@ CacheOpt = Annotated[Path, typer.Option("--cache-dir", help="Result cache (by ca
 TimeoutOpt = Annotated[str, typer.Option("--timeout", help="Wall-time limit per case.")]
 KeepOpt = Annotated[bool, typer.Option("--keep", help="Keep the case directories.")]
 DesignOpt = Annotated[str, typer.Option("--design", help="Preset or file: its plenum pad.")]
+GuardOpt = Annotated[bool, typer.Option(
+    "--guard", help="Film: start-up guard (|U|, T limits) and relaxation 0.3.")]
 
 
 class CfdInputError(PodsimError):
@@ -87,6 +89,11 @@ def _range(option: str, text: str, values: list[float], upper: float, what: str)
     high = [v for v in values if v > upper]
     if high:
         raise DesignError(Problem(option, text, f"must be <= {what} (got {high[0]:g} SI)"))
+
+
+def _guard_check(kind: str, guard: bool) -> None:
+    if guard and kind != "film":
+        raise DesignError(Problem("--guard", kind, "is a film option (the plenum has its guard)"))
 
 
 def _checks(kind: str, level: int, jobs: int, p_ambient: float, pressures: list[float]) -> None:
@@ -143,6 +150,9 @@ def case_cmd(
     cache_dir: CacheOpt = DEFAULT_CACHE,
     timeout: TimeoutOpt = "10 min",
     keep: KeepOpt = False,
+    init_level: Annotated[int, typer.Option(
+        "--init-level", help="Plenum: initialise from this coarser level's solution.")] = 0,
+    guard: GuardOpt = False,
 ) -> None:
     """Run one case: lift, mass flow in/out, pressures, convergence status and reason."""
     from podsim.cfd.liftmap import map_specs
@@ -154,11 +164,18 @@ def case_cmd(
     limit = _quantity("--timeout", timeout, "time")
     geom, tube = _geometry(design)
     _checks(kind, level, jobs, tube.pressure, [ps])
+    _guard_check(kind, guard)
     if iterations < 0:
         raise DesignError(Problem("--iterations", iterations, "must be >= 0 (0: default)"))
-    spec = map_specs(kind, [ps], [h], level=level, p_ambient=tube.pressure, geometry=geom)[0]
+    if init_level and (kind != "plenum" or not 1 <= init_level < level):
+        raise DesignError(Problem("--init-level", init_level,
+                                  "plenum only, and from 1 to --level - 1"))
+    spec = map_specs(kind, [ps], [h], level=level, p_ambient=tube.pressure, geometry=geom,
+                     guard=guard)[0]
     if iterations:
         spec = type(spec)(**{**spec.params(), "iterations": iterations})
+    if init_level:
+        spec = type(spec)(**{**spec.params(), "init_level": init_level})
     res = run_cases([spec], jobs=1, cache_dir=cache_dir, timeout=limit, progress=not as_json,
                     keep=keep)[0]
     data = {"case": spec.params(), **res.to_dict(), "mass_imbalance": res.mass_imbalance}
@@ -201,6 +218,7 @@ def map_cmd(
     keep: KeepOpt = False,
     retry_failed: Annotated[bool, typer.Option("--retry-failed", help="Re-run cached failures.")]
     = False,
+    guard: GuardOpt = False,
 ) -> None:
     """Map lift and mass flow over supply pressure x gap, fit F(p, h), compare with the ROM.
 
@@ -217,15 +235,18 @@ def map_cmd(
     limit = _quantity("--timeout", timeout, "time")
     geom, tube = _geometry(design)
     _checks(kind, level, jobs, tube.pressure, p_list)
+    _guard_check(kind, guard)
     if not 1 <= degree <= 4:
         raise DesignError(Problem("--degree", degree, "must be 1 to 4"))
-    specs = map_specs(kind, p_list, h_list, level=level, p_ambient=tube.pressure, geometry=geom)
+    specs = map_specs(kind, p_list, h_list, level=level, p_ambient=tube.pressure, geometry=geom,
+                      guard=guard)
     results = run_cases(specs, jobs=jobs, cache_dir=cache_dir, timeout=limit,
                         progress=not as_json, keep=keep, retry_failed=retry_failed)
     command = "podsim cfd map " + " ".join(
         [f"--kind {kind}", f"--pressures {shlex.quote(pressures)}",
          f"--gaps {shlex.quote(gaps)}", f"--level {level}", f"--degree {degree}",
          f"--design {shlex.quote(design)}", f"--jobs {jobs}", f"--timeout {shlex.quote(timeout)}"]
+        + (["--guard"] if guard else [])
         + ([f"--out {shlex.quote(str(out_path))}"] if out_path else []))
     settings = {"timeout_s": limit, "degree": degree,
                 "criteria": asdict(specs[0].criteria(Criteria())),

@@ -329,10 +329,13 @@ def write_solution(
     p_min_factor: float = 0.05,
     p_max_factor: float = 2.0,
     non_orthogonal_correctors: int = 0,
+    p_solver: Mapping[str, Any] | None = None,
 ) -> None:
     """system/fvSolution of cushion.md B2 (the settings that converged here).
 
     ``non_orthogonal_correctors`` > 0 for meshes with skewed cells (the 3-D square eighth).
+    ``p_solver`` entries replace or extend the p solver's dictionary (e.g. ``maxIter``,
+    ``relTol``, or another ``solver``/``preconditioner``; a value None removes the entry).
 
     PBiCGStab/DILU for p (GAMG broke down on the transonic matrix), SIMPLE ``consistent yes``,
     ``transonic yes``, p bounded to [pMinFactor, pMaxFactor] x its initial range, residual
@@ -343,12 +346,13 @@ def write_solution(
         "dictionary",
         {
             "solvers": {
-                "p": {
+                "p": {k: v for k, v in {
                     "solver": "PBiCGStab",
                     "preconditioner": "DILU",
                     "tolerance": 1e-12,
                     "relTol": 0.001,
-                },
+                    **(p_solver or {}),
+                }.items() if v is not None},  # None removes an entry
                 '"(U|h|e)"': {
                     "solver": "PBiCGStab",
                     "preconditioner": "DILU",

@@ -63,12 +63,17 @@ def map_specs(
     level: int,
     p_ambient: float = 100.0,
     geometry: Any = None,
+    guard: bool = False,
 ) -> list[CaseSpec]:
     """One case per (p_s, h), pressures outer, gaps inner. ``kind``: plenum or film.
 
     ``geometry`` (plenum only): a PlenumGeometry-like object; default the industrial pod pad.
-    The film uses cushion.md B2's pad (R 0.4 m, r0 0.02 m) with the exit plenum.
+    The film uses cushion.md B2's pad (R 0.4 m, r0 0.02 m) with the exit plenum;
+    ``guard`` (film only; the plenum always has it) adds the start-up guard with U/h
+    relaxation 0.3 (:class:`ThinFilmCase` ``guard``, ``relax``).
     """
+    if guard and kind != "film":
+        raise ValueError("guard is a film option (the plenum case always has its guard)")
     if kind == "plenum":
         base = PlenumCase.from_geometry(geometry, p_supply=1.0, gap=1.0) if geometry else None
         return [
@@ -78,9 +83,10 @@ def map_specs(
             for h in gaps
         ]
     if kind == "film":
+        opts: dict[str, Any] = {"guard": True, "relax": 0.3} if guard else {}
         return [
             ThinFilmCase(p_supply=float(p), gap=float(h), level=level, dump=True,
-                         p_ambient=p_ambient)
+                         p_ambient=p_ambient, **opts)
             for p in pressures
             for h in gaps
         ]

@@ -21,8 +21,10 @@ Shared solver set-up, boundary conditions and helpers: :mod:`podsim.cfd.axisym`.
 
 from __future__ import annotations
 
+import json
 import math
-from dataclasses import dataclass
+import time
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -47,6 +49,13 @@ _PLENUM_PATCHES = {
     "axis": "slip", "ground": "wall", "outlet": "outlet", "inlet": "inlet",
     "inletWall": "wall", "lip": "wall", "plateBottom": "wall", "ceiling": "wall",
     "plateTop": "wall", "bodyOuter": "wall", "plateEdge": "wall", "bodyInner": "wall",
+}
+
+
+#: Options that appear in ``params()`` (the cache key) only when they differ from these.
+_OPTIONAL_DEFAULTS: dict[str, Any] = {
+    "init_level": 0, "init_iterations": 3000, "p_linear_solver": "PBiCGStab", "p_max_iter": 0,
+    "p_rel_tol": 1e-3,
 }
 
 
@@ -92,6 +101,41 @@ class PlenumCase(_Axisym):
     #: Window (fraction of the iterations at the end) over which lift and flows are averaged.
     window: float = 0.4
     iterations: int = 6000
+    #: Fine-mesh options (docs/cfd.md, "Grid error"); each enters :meth:`params` (the cache
+    #: key) only when it differs from its default, so the keys of the shipped map are kept.
+    #: ``init_level`` > 0: initialise p, U, T from the same case solved first on that coarser
+    #: level (``init_iterations`` iterations, in ``<case>/coarse``; each fine cell takes the
+    #: value of the coarse cell containing it -- the levels nest) instead of the ROM field.
+    init_level: int = 0
+    init_iterations: int = 3000
+    #: Linear solver for p: "PBiCGStab" (DILU, default) or "GAMG" (GaussSeidel smoother);
+    #: ``p_max_iter`` > 0 replaces OpenFOAM's cap of 1,000 solver iterations, ``p_rel_tol``
+    #: the relative tolerance.
+    p_linear_solver: str = "PBiCGStab"
+    p_max_iter: int = 0
+    p_rel_tol: float = 1e-3
+
+    def params(self) -> dict[str, Any]:
+        d = asdict(self)
+        for name, default in _OPTIONAL_DEFAULTS.items():
+            if d[name] == default:
+                del d[name]
+        if self.init_level == 0:
+            d.pop("init_iterations", None)
+        return d
+
+    def _p_solver(self) -> dict[str, Any] | None:
+        out: dict[str, Any] = {}
+        if self.p_linear_solver == "GAMG":
+            out.update({"solver": "GAMG", "smoother": "GaussSeidel", "preconditioner": None})
+        elif self.p_linear_solver != "PBiCGStab":
+            raise ValueError(f"p_linear_solver must be PBiCGStab or GAMG, "
+                             f"got {self.p_linear_solver!r}")
+        if self.p_max_iter > 0:
+            out["maxIter"] = self.p_max_iter
+        if self.p_rel_tol != _OPTIONAL_DEFAULTS["p_rel_tol"]:
+            out["relTol"] = self.p_rel_tol
+        return out or None
 
     def criteria(self, base: Criteria) -> Criteria:
         """The plenum's SIMPLE iterates settle into a small limit cycle rather than to machine
@@ -187,7 +231,7 @@ class PlenumCase(_Axisym):
         functions["flow_inlet"] = foam.surface_average("inlet", ["phi"], "sum")
         functions["flow_outlet"] = foam.surface_average("outlet", ["phi"], "sum")
         _common_files(case_dir, self, functions, self.method == "central", self.max_co,
-                      self.relax)
+                      self.relax, self._p_solver())
         if self.limit_u > 0:  # 0 disables the guard
             foam.write_limits(case_dir, u_max=self.limit_u, t_min=self.limit_t_min,
                               t_max=self.limit_t_max)
@@ -203,7 +247,11 @@ class PlenumCase(_Axisym):
         )
 
     def initialise(self, case_dir: Path, timeout: float) -> None:
-        """Initial p and U from the ROM pressures p_b, p_c and flow (velocity capped)."""
+        """Initial p and U from the ROM pressures p_b, p_c and flow (velocity capped), or
+        p, U, T from the coarse-level solution (``init_level``)."""
+        if self.init_level > 0:
+            self._initialise_from_coarse(case_dir, timeout)
+            return
         st = self.rom().evaluate(self.p_supply, self.gap, Ambient(self.p_ambient,
                                                                   self.temperature))
         pb, pc, m = float(st.pressures["body"]), float(st.pressures["cavity"]), float(
@@ -244,6 +292,34 @@ class PlenumCase(_Axisym):
         u[x >= rr[4], 0] = self.u_cap
         self._write_initial(case_dir, p, u, self._types())
 
+    def _initialise_from_coarse(self, case_dir: Path, timeout: float) -> None:
+        from scipy.spatial import cKDTree
+
+        from podsim.cfd.runner import run_case
+
+        if not 1 <= self.init_level < self.level:
+            raise ValueError(f"init_level must be in 1..{self.level - 1}, got {self.init_level}")
+        coarse = replace(self, level=self.init_level, init_level=0,
+                         iterations=self.init_iterations)
+        start = time.monotonic()
+        res = run_case(coarse, case_dir / "coarse", timeout)
+        if res.status == "failed":
+            raise RuntimeError(f"coarse initialisation (level {self.init_level}) failed: "
+                               f"{res.reason}")
+        src = case_dir / "coarse"
+        t = foam.latest_time(src)
+        if t is None:
+            raise RuntimeError("coarse initialisation wrote no fields")
+        fields = {n: foam.read_internal_field(src / t / n) for n in ("p", "U", "T")}
+        (case_dir / "init.json").write_text(json.dumps({
+            "init_status": res.status, "init_lift": res.lift,
+            "init_iterations": res.iterations, "init_wall_time": time.monotonic() - start,
+            "init_cells": float(coarse.grid().n_cells)}))
+        c = _cell_centres(case_dir, max(1.0, timeout - (time.monotonic() - start)))
+        _, idx = cKDTree(np.load(src / "cellCentres.npy")[:, :2]).query(c[:, :2])
+        self._write_initial(case_dir, fields["p"][idx], fields["U"][idx], self._types(),
+                            t=fields["T"][idx], cap=False)
+
     def extract(self, case_dir: Path) -> Outputs:
         """Lift, flows and pressures as means over the last ``window`` of the iterations."""
         pa = self.p_ambient
@@ -266,6 +342,10 @@ class PlenumCase(_Axisym):
                  "cells": float(self.grid().n_cells), "window_iterations": float(w),
                  "lift_fluctuation": float(np.ptp(hist[-w:]) / lift)}
         extra.update(self._field_checks(case_dir))
+        init = case_dir / "init.json"
+        if init.exists():
+            extra.update({k: (1.0 if v == "converged" else 0.0) if k == "init_status" else
+                          float(v) for k, v in json.loads(init.read_text()).items()})
         return Outputs(
             lift=lift,
             mass_flow_in=mean(flow_in[-n:]),
