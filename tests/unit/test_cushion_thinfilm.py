@@ -133,8 +133,6 @@ def test_slip_flow_factor() -> None:
         ratio = float(with_slip.mass_flow / no_slip.mass_flow)
         # G(p_r) - G(p_e) = (p_r^2 - p_e^2)/2 (1 + 6 Lambda/(h p_mean)): exact, to rounding.
         assert ratio == pytest.approx(1 + 6 * kn_mean, rel=1e-12)
-        # Small-Kn limit: the factor exceeds 1 by O(Kn) (3-8 % here).
-        assert 1 + 3 * kn_mean < ratio < 1 + 9 * kn_mean
 
 
 STIFFNESS_CASES = [
