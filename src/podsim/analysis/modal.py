@@ -25,6 +25,7 @@ import numpy as np
 from scipy.linalg import eig, eigh
 from scipy.optimize import linear_sum_assignment
 
+from podsim.jsonsafe import plain
 from podsim.models.linear import LinearModel
 
 RIGID_TOL = 1e-9
@@ -87,12 +88,8 @@ class ModalResult:
         return {"model": self.model.view, "dofs": self.model.labels,
                 "units": dict(zip(self.model.labels, self.model.units, strict=True)),
                 "modes": [m.to_dict() for m in self.modes],
-                "operating_point": _plain(self.model.operating_point),
+                "operating_point": plain(self.model.operating_point),
                 "warnings": list(self.warnings)}
-
-
-def _plain(d: dict[str, Any]) -> dict[str, Any]:
-    return {k: (float(v) if isinstance(v, np.floating) else v) for k, v in d.items()}
 
 
 def undamped(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
