@@ -302,6 +302,143 @@ def print_equilibrium(data: dict[str, Any]) -> None:
         out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
 
 
+@app.command("simulate")
+@_friendly
+def simulate_cmd(
+    design: DesignArg = DEFAULT_DESIGN,
+    model: Annotated[str, typer.Option("--model", help="View: 3dof, 4dof or 7dof.")] = "7dof",
+    profile: Annotated[str, typer.Option(
+        "--profile", help="cruise, constant, linear, scurve, or a CSV file (time, accel).")
+    ] = "constant",
+    mean_accel: Annotated[str | None, typer.Option(
+        "--mean-accel", help="Mean acceleration over the maneuver, e.g. 0.5g or '4.9 m/s^2' "
+                             "[default: 0.5g].")] = None,
+    duration: Annotated[str | None, typer.Option(
+        "--duration", help="Maneuver length T, e.g. 10s [default: 10 s].")] = None,
+    braking: Annotated[bool, typer.Option("--braking", help="Brake instead of accelerate.")
+                       ] = False,
+    jerk: Annotated[str | None, typer.Option(
+        "--jerk", help="S-curve jerk limit [default: 2.5 m/s^3].")] = None,
+    t_end: Annotated[str | None, typer.Option(
+        "--t-end", help="Simulated time [default: 1.5 T].")] = None,
+    dt: Annotated[str | None, typer.Option(
+        "--dt", help="Output step [default: 20 samples per period of the highest mode].")
+    ] = None,
+    solver: Annotated[str, typer.Option("--solver", help="exact (expm, first-order hold) or "
+                                        "ode (solve_ivp Radau).")] = "exact",
+    out_dir: Annotated[Path | None, typer.Option(
+        "--out", help="Write results.nc, results.csv and summary.json here.")] = None,
+    as_json: JsonOpt = False,
+    speed: SpeedOpt = None,
+    settings: SetOpt = None,
+) -> None:
+    """Response of a vibration model to an accelerating or braking maneuver (MODEL.md §9)."""
+    from podsim.models.views import build
+    from podsim.simulation import run, warnings
+
+    explicit = _at_speed(_with_changes(load_explicit(design)[0], settings), speed)
+    prof = _profile(profile, mean_accel, duration, braking, jerk)
+    lm = build(explicit, model)
+    ds, entry = run(lm, prof, t_end=_time("--t-end", t_end), dt=_time("--dt", dt),
+                    solver=solver)
+    data = _run_summary(explicit, entry, ds)
+    data["warnings"] = warnings([entry])
+    if out_dir is not None:
+        _write_run(out_dir, ds, data)
+    if as_json:
+        print_json(data)
+        return
+    print_run(data)
+    if out_dir is not None:
+        out.print(f"written to {out_dir}/ (results.nc, results.csv, summary.json)",
+                  highlight=False)
+
+
+def _time(option: str, value: str | None) -> float | None:
+    from podsim.units import parse_quantity
+
+    if value is None:
+        return None
+    try:
+        return parse_quantity(value, "time")
+    except ValueError as exc:
+        raise DesignError(Problem(option, value, str(exc))) from None
+
+
+def _profile(kind: str, mean_accel: str | None, duration: str | None, braking: bool,
+             jerk: str | None) -> Any:
+    from podsim.analysis import maneuvers
+    from podsim.units import parse_acceleration, parse_quantity
+
+    if kind not in maneuvers.STANDARD:
+        if not kind.lower().endswith(".csv"):
+            raise DesignError(Problem("--profile", kind, "must be one of "
+                                      f"{', '.join(maneuvers.STANDARD)} or a .csv file"))
+        for option, value in (("--mean-accel", mean_accel), ("--duration", duration),
+                              ("--jerk", jerk)):
+            if value is not None:
+                raise DesignError(Problem(option, value, "does not apply to a CSV profile "
+                                          "(the file gives a(t) and its duration)"))
+        return maneuvers.table(Path(kind), braking=braking)
+    try:
+        mean = parse_acceleration(mean_accel) if mean_accel is not None else 0.5 * 9.80665
+    except ValueError as exc:
+        raise DesignError(Problem("--mean-accel", mean_accel, str(exc))) from None
+    if mean < 0:
+        raise DesignError(Problem("--mean-accel", mean_accel, "must be >= 0; use --braking "
+                                  "to brake"))
+    length = _time("--duration", duration)
+    try:
+        j = parse_quantity(jerk, "jerk") if jerk is not None else maneuvers.DEFAULT_JERK
+    except ValueError as exc:
+        raise DesignError(Problem("--jerk", jerk, str(exc))) from None
+    try:
+        return maneuvers.standard(kind, mean, 10.0 if length is None else length, braking, j)
+    except DesignError as exc:
+        names = {"mean_accel": "--mean-accel", "duration": "--duration", "jerk": "--jerk"}
+        raise DesignError([Problem(names.get(p.field, p.field), p.value, p.rule)
+                           for p in exc.problems]) from None
+
+
+def _run_summary(explicit: Any, entry: dict[str, Any], ds: Any) -> dict[str, Any]:
+    from podsim import __version__
+    from podsim.design import design_hash
+
+    return {"podsim_version": __version__,
+            "design": {"name": explicit.name, "sha256": design_hash(explicit)},
+            "settings": json.loads(ds.attrs["settings"]), "maneuver": entry}
+
+
+def _write_run(out_dir: Path, ds: Any, data: dict[str, Any]) -> None:
+    from podsim.analysis.export import csv_text, to_netcdf
+    from podsim.outputs import write_folder
+
+    write_folder(out_dir, {"results.nc": lambda p: to_netcdf(ds, p),
+                           "results.csv": csv_text(ds), "summary.json": dumps(data)})
+
+
+def print_run(data: dict[str, Any]) -> None:
+    e = data["maneuver"]
+    table = Table(title=f"{e['name']} on the {e['model']} model of '{data['design']['name']}': "
+                        f"mean {e['mean_accel_m_s2']:.4g} m/s^2 over {e['duration_s']:.4g} s, "
+                        f"simulated to {e['t_end_s']:.4g} s")
+    for col in ("signal", "peak", "dynamic peak", "settling [s]", "peak at [s]"):
+        table.add_column(col, justify="left" if col == "signal" else "right")
+    for key, peak in e["peak"].items():
+        settle = e["settling_time_s"][key]
+        dof = key.rsplit("_", 1)[0]
+        table.add_row(key, f"{peak:.4g}", f"{e['dynamic_peak'][key]:.4g}",
+                      "not settled" if settle is None else f"{settle:.3f}",
+                      f"{e['peak_time_s'][dof]:.3f}")
+    out.print(table)
+    for label, value in (("min cushion gap", e["min_cushion_gap_m"]),
+                         ("min magnet gap", e["min_magnet_gap_m"])):
+        out.print(f"{label}: {'-' if value is None else f'{value * 1e3:.4f} mm'}",
+                  highlight=False)
+    for w in data["warnings"]:
+        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
+
+
 @app.command("study")
 @_friendly
 def study_cmd(

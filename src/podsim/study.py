@@ -1,46 +1,72 @@
 """The main job: every analysis podsim has, on one design, written to one folder.
 
-Everything is computed before anything is written, so a bad design leaves no partial output.
-Today the study runs the sizing, the static equilibrium and the 3-DOF and 7-DOF modes; the
-maneuvers and the HTML report join it as they are built (see the issues).
+Everything is computed before anything is written, so a bad design leaves no partial output:
+the sizing, the static equilibrium, the 3-DOF and 7-DOF modes, the maneuvers (accelerating and
+braking x cruise, constant, linear and S-curve at 0.5 g mean over 10 s, on the 7-DOF model,
+simulated to 15 s) and the paper's claims 4-6 checked on them.
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
 from pathlib import Path
 from typing import Any
 
 from rich.console import Console
 
 from podsim import __version__
-from podsim.errors import DesignError, Problem
 from podsim.jsonsafe import dumps as dumps_json
+from podsim.outputs import write_folder
+
+#: The study's maneuvers (MODEL.md §9 and issue 4): each direction x these profiles.
+PROFILES = ("cruise", "constant", "linear", "scurve")
+DIRECTIONS = ("accelerating", "braking")
+MEAN_ACCEL = 0.5 * 9.80665  # [m/s^2] Hyperloop Alpha's passenger limit (MODEL.md §9)
+DURATION = 10.0  # [s]
+T_END = 15.0  # [s]
 
 
 def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
+    from podsim.analysis import maneuvers
+    from podsim.analysis.claims import check
+    from podsim.analysis.export import combine, to_netcdf
     from podsim.analysis.modal import modes
     from podsim.cli import load_explicit
     from podsim.design import design_hash, dumps
     from podsim.equilibrium import solve
     from podsim.models.views import build
+    from podsim.simulation import run, warnings
     from podsim.sizing import report
 
     con = console or Console(quiet=True)
-    steps = ["load and size", "sizing report", "static equilibrium", "modes", "write results"]
+    runs_wanted = [(d, k) for d in DIRECTIONS for k in PROFILES]
+    steps = ["load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
+             "claims", "write results"]
     with con.status("") as status:
-        status.update(f"[1/{len(steps)}] {steps[0]}")
+
+        def step(i: int, extra: str = "") -> None:
+            status.update(f"[{i + 1}/{len(steps)}] {steps[i]}{extra}")
+
+        step(0)
         explicit, intent = load_explicit(design)
-        status.update(f"[2/{len(steps)}] {steps[1]}")
+        step(1)
         rep = report(explicit, intent)
         sizing = rep.to_dict()
-        status.update(f"[3/{len(steps)}] {steps[2]}")
+        step(2)
         equilibrium = solve(explicit)
         eq = equilibrium.to_dict()
-        status.update(f"[4/{len(steps)}] {steps[3]}")
-        modal = {view: modes(build(equilibrium, view)).to_dict() for view in ("3dof", "7dof")}
+        step(3)
+        models = {view: build(equilibrium, view) for view in ("3dof", "7dof")}
+        modal = {view: modes(lm).to_dict() for view, lm in models.items()}
+        runs: dict[str, Any] = {}
+        entries = []
+        for n, (direction, kind) in enumerate(runs_wanted, start=1):
+            profile = maneuvers.standard(kind, MEAN_ACCEL, DURATION, direction == "braking")
+            step(4, f": {profile.name} ({n}/{len(runs_wanted)})")
+            ds, entry = run(models["7dof"], profile, t_end=T_END)
+            runs[profile.name] = ds
+            entries.append(entry)
+        step(5)
+        claims = check(runs)
         summary = {
             "podsim_version": __version__,
             "design": {"name": explicit.name, "sha256": design_hash(explicit),
@@ -49,39 +75,26 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             "equilibrium": eq,
             "modes": {view: data["modes"] for view, data in modal.items()},
             "modal_analysis": modal,
+            "maneuvers": entries,
+            "maneuver_settings": {"model": "7dof", "mean_accel_m_s2": MEAN_ACCEL,
+                                  "duration_s": DURATION, "t_end_s": T_END,
+                                  "jerk_limit_m_s3": maneuvers.DEFAULT_JERK,
+                                  "solver": "exact"},
+            "claims": claims,
+            "maneuver_warnings": warnings(entries),
         }
-        status.update(f"[5/{len(steps)}] {steps[4]}")
-        files = {
+        step(6)
+        results = combine(runs)
+        files: dict[str, Any] = {
             "design.toml": dumps(explicit),
             "summary.json": dumps_json(summary),
             "report.md": _markdown(summary, rep.rows),
+            "results.nc": lambda path: to_netcdf(results, path),
         }
-        _write_all(out_dir, files)
+        write_folder(out_dir, files)
     con.print(f"study of '{explicit.name}' written to {out_dir}/ "
               f"({', '.join(sorted(files))})", highlight=False)
     return summary
-
-
-def _write_all(out_dir: Path, files: dict[str, str]) -> None:
-    """Write into a fresh temporary folder, then move the files into place."""
-    out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise DesignError(Problem("--out", str(out_dir), "exists and is not a folder"))
-    try:
-        out_dir.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=".podsim-", dir=out_dir.parent))
-    except OSError as exc:
-        raise DesignError(Problem("--out", str(out_dir), f"cannot be written: {exc}")) from None
-    try:
-        for name, text in files.items():
-            (tmp / name).write_text(text, encoding="utf-8")
-        out_dir.mkdir(exist_ok=True)
-        for name in files:
-            os.replace(tmp / name, out_dir / name)
-    except OSError as exc:
-        raise DesignError(Problem("--out", str(out_dir), f"cannot be written: {exc}")) from None
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _markdown(summary: dict[str, Any], rows: list[Any]) -> str:

@@ -21,6 +21,7 @@ DIMENSIONS: dict[str, tuple[str, str, str]] = {
     "temperature": ("[temperature]", "293.15 K", "K"),
     "speed": ("[length]/[time]", "1220 km/h", "m/s"),
     "acceleration": ("[length]/[time]**2", "4.9 m/s^2", "m/s^2"),
+    "jerk": ("[length]/[time]**3", "2.5 m/s^3", "m/s^3"),
     "force": ("[force]", "12 kN", "N"),
     "stiffness": ("[force]/[length]", "5 MN/m", "N/m"),
     "damping": ("[force]*[time]/[length]", "20 kN*s/m", "N s/m"),

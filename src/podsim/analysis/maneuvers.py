@@ -1,0 +1,310 @@
+"""Maneuver profiles a(t): cruise, constant, linear, jerk-limited S-curve, tabulated (MODEL.md §9).
+
+Every profile here is piecewise linear in time, so it is stored the same way: knots t_k with the
+acceleration just before and just after each knot (a jump is a knot whose two values differ) and
+straight lines between knots. a(t) = 0 before the first knot and after the last. From that one
+form each profile knows its own a(t), the speed change v(t) = int_0^t a and distance s(t), its
+mean over [0, T], its peak, its largest jerk and its breakpoints - which the exact time solver
+needs, because the matrix exponential with first-order hold is exact on straight pieces.
+
+Sign: a > 0 accelerates the pod forwards (+x); braking is the same profile with a < 0.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from podsim.constants import G0
+from podsim.errors import DesignError, Problem
+
+KINDS = ("cruise", "constant", "linear", "scurve", "table")
+
+#: Default jerk limit of the S-curve [m/s^3]. The smallest round value above the limit a
+#: 0.5 g mean over 10 s allows at all (4 a_mean / T = 1.96 m/s^3, a triangle) that still gives
+#: a plateau; its peak, 0.68 g, stays below Hyperloop Alpha's 1 g propulsion limit (eds.md).
+DEFAULT_JERK = 2.5
+
+
+@dataclass(frozen=True)
+class Profile:
+    """A piecewise-linear acceleration history.
+
+    Attributes
+    ----------
+    kind : "cruise" | "constant" | "linear" | "scurve" | "table".
+    direction : "accelerating" | "braking" (braking profiles have a <= 0).
+    times : knot times [s], non-decreasing, first >= 0.
+    before, after : acceleration just before / just after each knot [m/s^2]; ``before[0]`` and
+        ``after[-1]`` are 0 (the pod cruises outside the maneuver).
+    duration : the maneuver's length T [s] (the last knot).
+    settings : what built the profile (mean, jerk limit, source file), for provenance.
+    """
+
+    kind: str
+    direction: str
+    times: np.ndarray
+    before: np.ndarray
+    after: np.ndarray
+    duration: float
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return f"{self.direction}-{self.kind}"
+
+    def accel(self, t: Any, side: str = "right") -> np.ndarray:
+        """a(t) [m/s^2]; at a jump ``side="right"`` gives a(t+), ``"left"`` a(t-)."""
+        t = np.asarray(t, dtype=float)
+        out = np.zeros_like(t)
+        for k in range(len(self.times) - 1):
+            t0, t1 = self.times[k], self.times[k + 1]
+            if t1 <= t0:
+                continue
+            a0, a1 = self.after[k], self.before[k + 1]
+            inside = (t > t0) & (t < t1)
+            out = np.where(inside, a0 + (a1 - a0) * (t - t0) / (t1 - t0), out)
+        # Values at the knots themselves, by the side asked for.
+        values = self.after if side == "right" else self.before
+        for k, tk in enumerate(self.times):
+            out = np.where(t == tk, values[k], out)
+        return out
+
+    def speed(self, t: Any) -> np.ndarray:
+        """Speed change v(t) = int_0^t a dt [m/s] (exact: trapezoids of straight pieces)."""
+        return self._integral(np.asarray(t, dtype=float), order=1)
+
+    def distance(self, t: Any) -> np.ndarray:
+        """Distance s(t) = int_0^t v dt [m] relative to cruising at the initial speed."""
+        return self._integral(np.asarray(t, dtype=float), order=2)
+
+    def _integral(self, t: np.ndarray, order: int) -> np.ndarray:
+        v = np.zeros_like(t)
+        s = np.zeros_like(t)
+        v_k = s_k = 0.0
+        for k in range(len(self.times) - 1):
+            t0, t1 = self.times[k], self.times[k + 1]
+            h = t1 - t0
+            if h <= 0.0:
+                continue
+            a0 = self.after[k]
+            j = (self.before[k + 1] - a0) / h
+            tau = np.clip(t - t0, 0.0, h)
+            active = t > t0
+            v = np.where(active, v_k + a0 * tau + 0.5 * j * tau**2, v)
+            s = np.where(active, s_k + v_k * tau + 0.5 * a0 * tau**2 + j * tau**3 / 6.0, s)
+            s_k += v_k * h + 0.5 * a0 * h**2 + j * h**3 / 6.0
+            v_k += a0 * h + 0.5 * j * h**2
+        if len(self.times):
+            after_end = t > self.times[-1]
+            s = np.where(after_end, s_k + v_k * (t - self.times[-1]), s)
+            v = np.where(after_end, v_k, v)
+        return v if order == 1 else s
+
+    @property
+    def mean(self) -> float:
+        """Mean acceleration over [0, T] [m/s^2]."""
+        if self.duration <= 0.0:
+            return 0.0
+        return float(self.speed(np.array([self.duration]))[0] / self.duration)
+
+    @property
+    def peak(self) -> float:
+        """The acceleration of largest magnitude, with its sign [m/s^2]."""
+        values = np.concatenate([self.before, self.after])
+        return float(values[np.argmax(np.abs(values))]) if values.size else 0.0
+
+    @property
+    def jerk(self) -> float:
+        """Largest |da/dt| between jumps [m/s^3]; ``inf`` when the profile has a jump."""
+        if np.any(np.abs(self.after - self.before) > 0.0):
+            return math.inf
+        h = np.diff(self.times)
+        slopes = [abs(self.before[k + 1] - self.after[k]) / h[k] for k in range(h.size) if h[k] > 0]
+        return float(max(slopes, default=0.0))
+
+    def breakpoints(self) -> np.ndarray:
+        """Times where a(t) jumps or changes slope [s] (the knots)."""
+        return np.unique(self.times)
+
+    def braking(self) -> Profile:
+        """The same profile with the sign of a reversed."""
+        other = "braking" if self.direction == "accelerating" else "accelerating"
+        return replace(self, direction=other, before=-self.before, after=-self.after)
+
+    def describe(self) -> dict[str, Any]:
+        """Plain description for results and provenance."""
+        return {
+            "kind": self.kind, "direction": self.direction, "name": self.name,
+            "duration_s": self.duration, "mean_accel_m_s2": self.mean,
+            "peak_accel_m_s2": self.peak, "max_jerk_m_s3": self.jerk,
+            "breakpoints_s": self.breakpoints().tolist(), **self.settings,
+        }
+
+
+def _profile(kind: str, times: list[float], before: list[float], after: list[float],
+             duration: float, braking: bool, **settings: Any) -> Profile:
+    p = Profile(kind, "accelerating", np.asarray(times, float), np.asarray(before, float),
+                np.asarray(after, float), float(duration), settings)
+    return p.braking() if braking else p
+
+
+def _check(field_name: str, value: float, rule: str, ok: bool) -> None:
+    if not ok:
+        raise DesignError(Problem(field_name, value, rule))
+
+
+def _check_common(mean: float, duration: float) -> None:
+    _check("duration", duration, "must be a finite time > 0 s",
+           math.isfinite(duration) and duration > 0.0)
+    _check("mean_accel", mean, "must be a finite acceleration >= 0 (use braking=True to brake)",
+           math.isfinite(mean) and mean >= 0.0)
+
+
+def cruise(duration: float, braking: bool = False) -> Profile:
+    """a = 0 throughout (MODEL.md §9): from equilibrium nothing should move (claim 4).
+    ``braking`` only labels it (the two directions are the same run)."""
+    _check_common(0.0, duration)
+    return _profile("cruise", [0.0, duration], [0.0, 0.0], [0.0, 0.0], duration, braking)
+
+
+def constant(mean: float, duration: float, braking: bool = False) -> Profile:
+    """a = a_mean for t in [0, T), 0 otherwise: a step on and a step off."""
+    _check_common(mean, duration)
+    return _profile("constant", [0.0, duration], [0.0, mean], [mean, 0.0], duration, braking)
+
+
+def linear(mean: float, duration: float, start: float | None = None,
+           braking: bool = False) -> Profile:
+    """a(t) = a0 + j t on [0, T] with mean a_mean, so j = 2 (a_mean - a0) / T.
+
+    The default a0 = 2 a_mean falls to 0 at T (MODEL.md §9): for a 0.5 g mean the peak is 1 g,
+    Hyperloop Alpha's propulsion limit. The profile jumps to a0 at t = 0.
+    """
+    _check_common(mean, duration)
+    a0 = 2.0 * mean if start is None else float(start)
+    _check("start_accel", a0, "must be a finite acceleration >= 0", math.isfinite(a0) and a0 >= 0)
+    a_end = 2.0 * mean - a0
+    _check("start_accel", a0, f"must be at most 2 x mean = {2 * mean:g} m/s^2 so that a(T) = "
+           f"2 a_mean - a0 stays >= 0 (it would be {a_end:g})", a_end >= -1e-12 * max(1.0, mean))
+    return _profile("linear", [0.0, duration], [0.0, max(a_end, 0.0)], [a0, 0.0], duration,
+                    braking, start_accel_m_s2=a0)
+
+
+def scurve(mean: float, duration: float, jerk: float = DEFAULT_JERK,
+           braking: bool = False) -> Profile:
+    """Jerk-limited trapezoid: a rises at +J to a_p, holds, falls at -J to 0 at T.
+
+    The mean over [0, T] is a_p (T - t_j) / T with t_j = a_p / J, so
+    a_p = (J T - sqrt(J^2 T^2 - 4 J a_mean T)) / 2, which needs J >= 4 a_mean / T (then the
+    profile is a triangle). Ride-comfort texts limit jerk rather than only acceleration
+    (comfort.md); the default J is :data:`DEFAULT_JERK`.
+    """
+    _check_common(mean, duration)
+    _check("jerk", jerk, "must be a finite jerk > 0 m/s^3", math.isfinite(jerk) and jerk > 0.0)
+    need = 4.0 * mean / duration
+    _check("jerk", jerk, f"is too low for a mean of {mean:g} m/s^2 over {duration:g} s: it must "
+           f"be at least 4 a_mean / T = {need:g} m/s^3", jerk >= need)
+    if mean == 0.0:
+        return _profile("scurve", [0.0, duration], [0.0, 0.0], [0.0, 0.0], duration, braking,
+                        jerk_limit_m_s3=jerk)
+    disc = max(jerk**2 * duration**2 - 4.0 * jerk * mean * duration, 0.0)
+    a_p = 0.5 * (jerk * duration - math.sqrt(disc))
+    t_j = a_p / jerk
+    times = [0.0, t_j, duration - t_j, duration]
+    values = [0.0, a_p, a_p, 0.0]
+    return _profile("scurve", times, values, values, duration, braking, jerk_limit_m_s3=jerk,
+                    plateau_accel_m_s2=a_p)
+
+
+def table(path: Path | str, braking: bool = False) -> Profile:
+    """A piecewise-linear profile from a CSV file with a header and two columns: time and
+    acceleration, units in brackets (``time [s], accel [m/s^2]``; ``[g]`` means standard gravity;
+    no brackets means SI). Repeat a time to make a jump. a = 0 before the first and after the
+    last row; the duration is the last time.
+    """
+    from podsim.units import parse_quantity
+
+    where = str(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
+    except OSError as exc:
+        raise DesignError(Problem("profile", where, f"cannot be read: {exc.strerror}")) from None
+    if len(rows) < 3:
+        raise DesignError(Problem("profile", where, "needs a header row and at least two rows"))
+    header, body = rows[0], rows[1:]
+    if len(header) != 2:
+        raise DesignError(Problem(f"{where}: header", header, "must have two columns: time, accel"))
+    scales = []
+    for col, kind in zip(header, ("time", "acceleration"), strict=True):
+        unit = col.split("[", 1)[1].split("]", 1)[0].strip() if "[" in col else ""
+        try:
+            if kind == "acceleration" and unit == "g":
+                scales.append(G0)
+            else:
+                scales.append(parse_quantity(f"1 {unit}", kind) if unit else 1.0)
+        except ValueError as exc:
+            raise DesignError(Problem(f"{where}: header", col, str(exc))) from None
+    t: list[float] = []
+    a: list[float] = []
+    for n, row in enumerate(body, start=2):
+        if len(row) != 2:
+            raise DesignError(Problem(f"{where}: line {n}", row, "must have two values"))
+        try:
+            t_n, a_n = (float(v) * s for v, s in zip(row, scales, strict=True))
+        except ValueError:
+            raise DesignError(Problem(f"{where}: line {n}", row,
+                                      "values must be numbers")) from None
+        if not (math.isfinite(t_n) and math.isfinite(a_n)):
+            raise DesignError(Problem(f"{where}: line {n}", row, "values must be finite"))
+        if t and t_n < t[-1]:
+            raise DesignError(Problem(f"{where}: line {n}", row[0], "times must not decrease"))
+        if len(t) >= 2 and t_n == t[-1] == t[-2]:
+            raise DesignError(Problem(f"{where}: line {n}", row[0], "a time appears 3 times"))
+        t.append(t_n)
+        a.append(a_n)
+    if t[0] < 0.0:
+        raise DesignError(Problem(f"{where}: line 2", t[0], "times must be >= 0 s"))
+    if t[-1] <= t[0]:
+        raise DesignError(Problem("profile", where, "the times must span a duration > 0"))
+    # Collapse repeated times into one knot with a jump.
+    times: list[float] = []
+    before: list[float] = []
+    after: list[float] = []
+    for t_n, a_n in zip(t, a, strict=True):
+        if times and t_n == times[-1]:
+            after[-1] = a_n
+        else:
+            times.append(t_n)
+            before.append(a_n)
+            after.append(a_n)
+    before[0] = 0.0
+    after[-1] = 0.0
+    return _profile("table", times, before, after, times[-1], braking, source=where)
+
+
+#: The named profiles of MODEL.md §9: kind -> builder(mean, duration, braking, jerk).
+STANDARD: dict[str, Any] = {
+    "cruise": lambda mean, duration, braking, jerk: cruise(duration, braking),
+    "constant": lambda mean, duration, braking, jerk: constant(mean, duration, braking),
+    "linear": lambda mean, duration, braking, jerk: linear(mean, duration, braking=braking),
+    "scurve": lambda mean, duration, braking, jerk: scurve(mean, duration, jerk, braking),
+}
+
+
+def standard(kind: str, mean: float, duration: float, braking: bool = False,
+             jerk: float = DEFAULT_JERK) -> Profile:
+    """The named profile of MODEL.md §9 (``kind`` a key of :data:`STANDARD`)."""
+    try:
+        builder = STANDARD[kind]
+    except KeyError:
+        raise DesignError(Problem("profile", kind, f"must be one of {', '.join(STANDARD)} "
+                                  "or a CSV file")) from None
+    profile: Profile = builder(mean, duration, braking, jerk)
+    return profile

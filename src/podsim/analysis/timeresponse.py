@@ -1,0 +1,288 @@
+"""Time response of a linear model to a maneuver: M q'' + C q' + K q = b a(t) (MODEL.md §9).
+
+In state form x = [q, q'], x' = A x + B a(t) with A = [[0, I], [-M^-1 K, -M^-1 C]] and
+B = [0; M^-1 b]. Two solvers share one call and one result:
+
+* ``exact``: the matrix exponential with a first-order hold. Over a step of length h on which
+  a(t) = a0 + s (t - t0) is a straight line, x(t0 + h) = Phi x0 + G0 a0 + G1 s, where Phi, G0 and
+  G1 are blocks of expm(Z h) with Z = [[A, B, 0], [0, 0, 1], [0, 0, 0]] (Van Loan 1978; no
+  inverse of A, so rigid modes are fine). The profile's knots are added to the step grid, so
+  the solution is exact to round-off for every piecewise-linear profile, jumps included
+  (the state is continuous across a jump in a; only q'' jumps).
+* ``ode``: scipy ``solve_ivp`` (Radau by default: implicit, stiff-capable), restarted at each
+  knot so no step straddles a kink. It serves models the exact path cannot (none today: the
+  nonlinear and speed-dependent models are future work) and cross-checks the exact path.
+
+The result is an ``xarray.Dataset`` with every DOF's displacement, velocity and acceleration,
+its quasi-static and dynamic parts, every gap and element force, the profile and provenance.
+Displacements are from the static equilibrium; pitch is positive nose down (MODEL.md §1).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.integrate import solve_ivp
+
+from podsim.analysis.maneuvers import Profile
+from podsim.errors import DesignError, Problem, SolverError
+from podsim.models.linear import LinearModel
+
+
+@dataclass(frozen=True)
+class StateSpace:
+    """x' = A x + B a(t), x = [q, q'] (n DOFs, 2n states)."""
+
+    A: np.ndarray
+    B: np.ndarray
+
+    @classmethod
+    def from_model(cls, model: LinearModel) -> StateSpace:
+        n = model.size
+        m_inv_k = np.linalg.solve(model.M, model.K)
+        m_inv_c = np.linalg.solve(model.M, model.C)
+        a = np.block([[np.zeros((n, n)), np.eye(n)], [-m_inv_k, -m_inv_c]])
+        b = np.concatenate([np.zeros(n), np.linalg.solve(model.M, model.b)])
+        return cls(a, b)
+
+
+class Solver(Protocol):
+    """A time solver: states at ``times`` for a piecewise-linear input, from ``x0``."""
+
+    @property
+    def name(self) -> str: ...
+
+    def solve(self, system: StateSpace, profile: Profile, times: np.ndarray,
+              x0: np.ndarray) -> np.ndarray: ...
+
+    def describe(self) -> dict[str, Any]: ...
+
+
+@dataclass(frozen=True)
+class ExactSolver:
+    """Matrix exponential with first-order hold: exact for piecewise-linear a(t)."""
+
+    name: str = "exact"
+
+    def describe(self) -> dict[str, Any]:
+        return {"solver": self.name, "method": "expm first-order hold (Van Loan)"}
+
+    def solve(self, system: StateSpace, profile: Profile, times: np.ndarray,
+              x0: np.ndarray) -> np.ndarray:
+        knots = profile.breakpoints()
+        knots = knots[(knots > times[0]) & (knots < times[-1])]
+        grid = np.union1d(times, knots)
+        keep = np.searchsorted(grid, times)
+        a_start = profile.accel(grid[:-1], side="right")
+        a_end = profile.accel(grid[1:], side="left")
+        h = np.diff(grid)
+        cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        out = np.empty((grid.size, x0.size))
+        out[0] = x = x0
+        for i in range(h.size):
+            key = round(float(h[i]), 15)
+            if key not in cache:
+                cache[key] = _hold_matrices(system, float(h[i]))
+            phi, g0, g1 = cache[key]
+            slope = (a_end[i] - a_start[i]) / h[i]
+            x = phi @ x + g0 * a_start[i] + g1 * slope
+            out[i + 1] = x
+        return out[keep]
+
+
+def _hold_matrices(system: StateSpace, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    n2 = system.A.shape[0]
+    z = np.zeros((n2 + 2, n2 + 2))
+    z[:n2, :n2] = system.A
+    z[:n2, n2] = system.B
+    z[n2, n2 + 1] = 1.0
+    e = sla.expm(z * h)
+    return e[:n2, :n2], e[:n2, n2], e[:n2, n2 + 1]
+
+
+@dataclass(frozen=True)
+class OdeSolver:
+    """scipy ``solve_ivp`` restarted at each knot of the profile."""
+
+    name: str = "ode"
+    method: str = "Radau"
+    rtol: float = 1e-10
+    atol: float = 1e-16
+
+    def describe(self) -> dict[str, Any]:
+        return {"solver": self.name, "method": self.method, "rtol": self.rtol, "atol": self.atol}
+
+    def solve(self, system: StateSpace, profile: Profile, times: np.ndarray,
+              x0: np.ndarray) -> np.ndarray:
+        knots = profile.breakpoints()
+        edges = np.union1d([times[0], times[-1]], knots[(knots > times[0]) & (knots < times[-1])])
+        out = np.empty((times.size, x0.size))
+        out[0] = x = x0
+        a_mat, b_vec = system.A, system.B
+        for t0, t1 in itertools.pairwise(edges):
+            # Inside (t0, t1) a(t) is one straight line: evaluate it from its end values so the
+            # right-hand side is smooth on the whole interval, ends included.
+            a0 = float(profile.accel(t0, side="right"))
+            a1 = float(profile.accel(t1, side="left"))
+
+            def rhs(t: float, x: np.ndarray, t0: float = t0, t1: float = t1, a0: float = a0,
+                    a1: float = a1) -> np.ndarray:
+                return np.asarray(a_mat @ x + b_vec * (a0 + (a1 - a0) * (t - t0) / (t1 - t0)))
+
+            inside = (times > t0) & (times <= t1)
+            t_eval = np.union1d(times[inside], [t1])
+            sol = solve_ivp(rhs, (t0, t1), x, method=self.method, t_eval=t_eval,
+                            rtol=self.rtol, atol=self.atol, jac=lambda t, x: a_mat)
+            if not sol.success:
+                raise SolverError(f"solve_ivp ({self.method}) failed on [{t0}, {t1}] s: "
+                                  f"{sol.message}")
+            out[inside] = sol.y.T[np.isin(t_eval, times[inside])]
+            x = sol.y[:, -1]
+        return out
+
+
+SOLVERS: dict[str, Solver] = {"exact": ExactSolver(), "ode": OdeSolver()}
+
+
+def default_dt(model: LinearModel) -> float:
+    """Output step: 20 samples per period of the highest mode, rounded down to 1, 2 or 5 x 10^k
+    and at most 10 ms. The exact solver is exact at any step; this only sets how finely peaks
+    are sampled (a peak between samples is missed by at most 1 - cos(pi / 20) = 1.2 % in the
+    highest mode, less in the others)."""
+    w2 = sla.eigh(model.K, model.M, eigvals_only=True)
+    f_max = math.sqrt(max(float(w2.max()), 0.0)) / (2 * math.pi)
+    dt = 0.01 if f_max <= 0.0 else min(0.01, 1.0 / (20.0 * f_max))
+    exp = math.floor(math.log10(dt))
+    mant = dt / 10**exp
+    return float(max(m for m in (1.0, 2.0, 5.0) if m <= mant + 1e-12) * 10**exp)
+
+
+def simulate(model: LinearModel, profile: Profile, t_end: float | None = None,
+             dt: float | None = None, solver: str = "exact",
+             x0: np.ndarray | None = None) -> Any:
+    """Response of ``model`` to ``profile`` from ``x0`` (default: rest at equilibrium).
+
+    Parameters
+    ----------
+    model : the linear model (any view).
+    profile : the maneuver a(t) [m/s^2].
+    t_end : end of the simulation [s]; default 1.5 T (MODEL.md §9: T = 10 s -> 15 s).
+    dt : output step [s]; default :func:`default_dt`.
+    solver : a key of :data:`SOLVERS`.
+    x0 : initial state [q, q'] (2n), default zeros.
+
+    Returns
+    -------
+    xarray.Dataset
+        Labelled response; see the module docstring and :func:`dataset`.
+    """
+    t_end = 1.5 * profile.duration if t_end is None else float(t_end)
+    dt = default_dt(model) if dt is None else float(dt)
+    if not (math.isfinite(t_end) and t_end > 0.0):
+        raise DesignError(Problem("t_end", t_end, "must be a finite time > 0 s"))
+    if not (math.isfinite(dt) and 0.0 < dt <= t_end):
+        raise DesignError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
+    if solver not in SOLVERS:
+        raise DesignError(Problem("solver", solver, f"must be one of {', '.join(SOLVERS)}"))
+    steps = round(t_end / dt)
+    if steps > 2_000_000:
+        raise DesignError(Problem("dt", dt, f"gives {steps} steps to {t_end:g} s; "
+                                  "use at most 2,000,000"))
+    times = np.linspace(0.0, steps * dt, steps + 1)
+    n = model.size
+    x_init = np.zeros(2 * n) if x0 is None else np.asarray(x0, dtype=float)
+    if x_init.shape != (2 * n,):
+        raise DesignError(Problem("x0", x_init.shape, f"must have 2 x {n} = {2 * n} entries"))
+    system = StateSpace.from_model(model)
+    engine = SOLVERS[solver]
+    states = engine.solve(system, profile, times, x_init)
+    settings = {"t_end_s": float(times[-1]), "dt_s": dt, **engine.describe()}
+    return dataset(model, profile, times, states, settings)
+
+
+def dataset(model: LinearModel, profile: Profile, times: np.ndarray, states: np.ndarray,
+            settings: dict[str, Any]) -> Any:
+    """Label the states of a run: DOFs, their quasi-static and dynamic parts, gaps, forces.
+
+    quasi_static(t) = sum over elastic modes of phi_i phi_i^T b a(t) / omega_i^2 (the static
+    deflection the same load gives; rigid modes carry no static deflection), and
+    dynamic = q - quasi_static - (rigid-mode part of q), phi mass-normalised.
+    Element forces are the change from the static force on body A along the element,
+    -(k delta + c delta'), delta = J q; gaps are gap0 + gap_gain J q.
+    """
+    import xarray as xr
+
+    from podsim import __version__
+
+    n = model.size
+    q, v = states[:, :n], states[:, n:]
+    a_in = profile.accel(times, side="right")
+    qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) - v @ model.C - q @ model.K).T).T
+    quasi, rigid = _modal_split(model, q, a_in)
+    rows = model.rows
+    delta, delta_dot = q @ rows.T, v @ rows.T
+    k = np.array([el.stiffness for el in model.elements])
+    c = np.array([el.damping for el in model.elements])
+    gaps = model.gap_elements()
+    gap0 = np.array([model.elements[i].gap for i in gaps], dtype=float)
+    gain = np.array([model.elements[i].gap_gain for i in gaps])
+    op = model.operating_point
+    dims = ("time", "dof")
+    ds = xr.Dataset(
+        {
+            "displacement": (dims, q, {"long_name": "displacement from equilibrium"}),
+            "velocity": (dims, v, {"long_name": "velocity (unit per s)"}),
+            "acceleration": (dims, qdd, {"long_name": "acceleration (unit per s^2)"}),
+            "quasi_static": (dims, quasi, {"long_name": "static deflection under b a(t)"}),
+            "dynamic": (dims, q - quasi - rigid,
+                        {"long_name": "displacement minus quasi-static and rigid-mode parts"}),
+            "gap": (("time", "gap_element"), gap0 + gain * delta[:, gaps],
+                    {"units": "m", "long_name": "gap to the guideway"}),
+            "force": (("time", "element"), -(delta * k + delta_dot * c),
+                      {"units": "N", "long_name": "element force minus its static force"}),
+            "profile_accel": ("time", a_in, {"units": "m/s^2", "long_name": "a(t+)"}),
+            "profile_speed": ("time", profile.speed(times),
+                              {"units": "m/s", "long_name": "speed change since t = 0"}),
+        },
+        coords={
+            "time": ("time", times, {"units": "s"}),
+            "dof": ("dof", model.labels),
+            "dof_unit": ("dof", model.units),
+            "element": ("element", [el.name for el in model.elements]),
+            "element_kind": ("element", [el.kind for el in model.elements]),
+            "gap_element": ("gap_element", [model.elements[i].name for i in gaps]),
+            "gap_kind": ("gap_element", [model.elements[i].kind for i in gaps]),
+        },
+        attrs={
+            "podsim_version": __version__,
+            "design": str(op.get("design", "")),
+            "design_sha256": str(op.get("design_sha256", "")),
+            "model": model.view,
+            "speed_m_s": float(op.get("speed_m_s", float("nan"))),
+            "profile": profile.kind,
+            "direction": profile.direction,
+            "mean_accel_m_s2": profile.mean,
+            "duration_s": profile.duration,
+            "solver": str(settings.get("solver", "")),
+            "settings": json.dumps(settings, sort_keys=True),
+            "profile_settings": json.dumps(profile.describe(), sort_keys=True, default=str),
+            "operating_point": json.dumps(op, sort_keys=True, default=str),
+        },
+    )
+    return ds
+
+
+def _modal_split(model: LinearModel, q: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, ...]:
+    w2, phi = sla.eigh(model.K, model.M)
+    r = model.rigid_modes
+    elastic, rigid = phi[:, r:], phi[:, :r]
+    flex = elastic @ ((elastic.T @ model.b) / w2[r:])
+    quasi = np.outer(a, flex)
+    rigid_part = q @ (model.M @ rigid @ rigid.T)  # (phi phi^T M q)^T for each row of q
+    return quasi, rigid_part
