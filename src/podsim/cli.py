@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import json
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from functools import wraps
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
@@ -338,9 +339,11 @@ def simulate_cmd(
 
     explicit = _at_speed(_with_changes(load_explicit(design)[0], settings), speed)
     prof = _profile(profile, mean_accel, duration, braking, jerk)
-    lm = build(explicit, model)
-    ds, entry = run(lm, prof, t_end=_time("--t-end", t_end), dt=_time("--dt", dt),
-                    solver=solver)
+    names = {"model": "--model", "dt": "--dt", "t_end": "--t-end", "solver": "--solver"}
+    with _options_named(names):
+        lm = build(explicit, model)
+        ds, entry = run(lm, prof, t_end=_time("--t-end", t_end), dt=_time("--dt", dt),
+                        solver=solver)
     data = _run_summary(explicit, entry, ds)
     data["warnings"] = warnings([entry])
     if out_dir is not None:
@@ -392,10 +395,17 @@ def _profile(kind: str, mean_accel: str | None, duration: str | None, braking: b
         j = parse_quantity(jerk, "jerk") if jerk is not None else maneuvers.DEFAULT_JERK
     except ValueError as exc:
         raise DesignError(Problem("--jerk", jerk, str(exc))) from None
-    try:
+    with _options_named({"mean_accel": "--mean-accel", "duration": "--duration",
+                         "jerk": "--jerk"}):
         return maneuvers.standard(kind, mean, 10.0 if length is None else length, braking, j)
+
+
+@contextmanager
+def _options_named(names: dict[str, str]) -> Iterator[None]:
+    """Report the library's parameter names as the command-line options the user typed."""
+    try:
+        yield
     except DesignError as exc:
-        names = {"mean_accel": "--mean-accel", "duration": "--duration", "jerk": "--jerk"}
         raise DesignError([Problem(names.get(p.field, p.field), p.value, p.rule)
                            for p in exc.problems]) from None
 

@@ -3,16 +3,10 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-
-
-def podsim(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([sys.executable, "-m", "podsim", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=300, check=False)
+from clirun import podsim
 
 
 @pytest.fixture(scope="module")
