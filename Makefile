@@ -20,14 +20,21 @@ lint: $(BIN)/.installed
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/mypy
 
-# System packages the tests use: OpenFOAM (Debian's `openfoam`) for the CFD tests. Installed
-# where we are root with apt-get; elsewhere the tests that need it skip and say why.
+# System packages the tests use: OpenFOAM (Debian's `openfoam`) for the CFD tests and Chromium
+# (Debian's `chromium`) to open the HTML report in a headless browser. The missing ones are
+# installed where we are root with apt-get (one update); elsewhere the tests that need them skip
+# and say why. PODSIM_CHROMIUM names a browser of your own.
 system-deps:
-	@if command -v blockMesh >/dev/null 2>&1; then :; \
+	@pkgs=""; \
+	command -v blockMesh >/dev/null 2>&1 || pkgs="$$pkgs openfoam"; \
+	if [ -z "$$PODSIM_CHROMIUM" ] && ! command -v chromium >/dev/null 2>&1 \
+		&& ! command -v chromium-browser >/dev/null 2>&1 \
+		&& ! command -v google-chrome >/dev/null 2>&1; then pkgs="$$pkgs chromium"; fi; \
+	if [ -z "$$pkgs" ]; then :; \
 	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
-		echo "installing openfoam (apt-get)"; \
-		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq openfoam >/dev/null; \
-	else echo "note: OpenFOAM is absent and cannot be installed here; CFD tests will skip"; fi
+		echo "installing$$pkgs (apt-get)"; \
+		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$pkgs >/dev/null; \
+	else echo "note:$$pkgs absent and cannot be installed here; the tests that need them will skip"; fi
 
 test: lint system-deps
 	$(BIN)/python -m pytest

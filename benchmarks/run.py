@@ -31,7 +31,9 @@ def main() -> None:
     args = parser.parse_args()
     repeat = 3 if args.quick else 20
 
+    from podsim.analysis import maneuvers
     from podsim.analysis.modal import modes
+    from podsim.analysis.timeresponse import simulate
     from podsim.design import load
     from podsim.elements import elements
     from podsim.equilibrium import solve
@@ -46,16 +48,22 @@ def main() -> None:
 
     eq = solve(design)
     model7 = build(eq, "7dof")
+    profile = maneuvers.constant(0.5 * 9.80665, 10.0)
     base = _time(lambda: c0.model.evaluate(c0.supply_pressure, gaps, parts.ambient), repeat * 5)
     cases = {
         "size(intent)": lambda: size(intent),  # type: ignore[arg-type]
         "equilibrium.solve(design)": lambda: solve(design),
         "build(eq, '7dof')": lambda: build(eq, "7dof"),
         "modes(7dof model)": lambda: modes(model7),
+        # A study maneuver: 15 s at 1 ms on the 7-DOF model, exact (expm first-order hold).
+        "simulate(7dof, constant, 15 s, exact)": lambda: simulate(model7, profile, t_end=15.0),
     }
+    if not args.quick:  # the ODE cross-check path is ~50x slower; full runs only
+        cases["simulate(7dof, constant, 15 s, ode Radau)"] = lambda: simulate(
+            model7, profile, t_end=15.0, solver="ode")
     results = {"baseline_s": base, "baseline": "20-cushion vectorised evaluate"}
     for name, func in cases.items():
-        t = _time(func, repeat)
+        t = _time(func, 1 if "ode" in name else repeat)
         results[name] = {"seconds": t, "ratio_to_baseline": t / base}
     print(json.dumps(results, indent=2))
 
