@@ -111,13 +111,13 @@ class Profile:
         """Mean acceleration over [0, T] [m/s^2]."""
         if self.duration <= 0.0:
             return 0.0
-        return float(self.speed(np.array([self.duration]))[0] / self.duration)
+        return float(self.speed(np.array([self.duration]))[0] / self.duration) + 0.0  # no -0
 
     @property
     def peak(self) -> float:
         """The acceleration of largest magnitude, with its sign [m/s^2]."""
         values = np.concatenate([self.before, self.after])
-        return float(values[np.argmax(np.abs(values))]) if values.size else 0.0
+        return float(values[np.argmax(np.abs(values))]) + 0.0 if values.size else 0.0
 
     @property
     def jerk(self) -> float:
