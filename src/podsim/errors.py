@@ -46,3 +46,7 @@ class DesignError(PodsimError, ValueError):
 
 class SolverError(PodsimError, RuntimeError):
     """A numerical solve (root, equilibrium) that failed to converge."""
+
+
+class MissingDependency(PodsimError, ImportError):
+    """An optional library a command needs is not installed; the message says how to get it."""

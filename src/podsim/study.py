@@ -34,13 +34,17 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     from podsim.design import design_hash, dumps
     from podsim.equilibrium import solve
     from podsim.models.views import build
+    from podsim.report.figures import study_figures
+    from podsim.report.html import render_html
+    from podsim.report.markdown import render_markdown
+    from podsim.report.tables import stiffness_rows
     from podsim.simulation import run, warnings
     from podsim.sizing import report
 
     con = console or Console(quiet=True)
     runs_wanted = [(d, k) for d in DIRECTIONS for k in PROFILES]
     steps = ["load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
-             "claims", "write results"]
+             "claims", "figures", "write results"]
     with con.status("") as status:
 
         def step(i: int, extra: str = "") -> None:
@@ -73,6 +77,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
                        "source": design},
             "sizing": sizing,
             "equilibrium": eq,
+            "stiffness": stiffness_rows(models["7dof"]),
             "modes": {view: data["modes"] for view, data in modal.items()},
             "modal_analysis": modal,
             "maneuvers": entries,
@@ -84,66 +89,20 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             "maneuver_warnings": warnings(entries),
         }
         step(6)
+        figures = study_figures(explicit, equilibrium, modal, runs)
+        step(7)
         results = combine(runs)
         files: dict[str, Any] = {
             "design.toml": dumps(explicit),
             "summary.json": dumps_json(summary),
-            "report.md": _markdown(summary, rep.rows),
+            "report.md": render_markdown(summary, rep.rows, figures),
+            "report.html": render_html(summary, figures, sizing_rows=rep.rows),
             "results.nc": lambda path: to_netcdf(results, path),
+            **{f"figures/{name}.png": data for name, data in figures.items()},
         }
         write_folder(out_dir, files)
-    con.print(f"study of '{explicit.name}' written to {out_dir}/ "
-              f"({', '.join(sorted(files))})", highlight=False)
+    shown = [*sorted(n for n in files if not n.startswith("figures/")),
+             f"figures/ ({len(figures)} PNG)"]
+    con.print(f"study of '{explicit.name}' written to {out_dir}/ ({', '.join(shown)})",
+              highlight=False)
     return summary
-
-
-def _markdown(summary: dict[str, Any], rows: list[Any]) -> str:
-    s, e = summary["sizing"], summary["equilibrium"]
-    lines = [
-        f"# podsim study: {summary['design']['name']}",
-        "",
-        f"podsim {summary['podsim_version']}, design sha256 `{summary['design']['sha256']}`.",
-        "",
-        "## Sizing",
-        "",
-        "| quantity | value | unit |",
-        "|---|---|---|",
-    ]
-    for row in rows:
-        lines.append(f"| {row.label.strip()} | {_cell(row.value)} | {row.unit} |")
-    lines += [
-        "",
-        "## Static equilibrium",
-        "",
-        f"Heave {e['heave_m']:.6g} m, pitch {e['pitch_rad']:.6g} rad (+ nose down), "
-        f"roll {e['roll_rad']:.6g} rad; force residual {e['residual']['force_over_weight']:.2e}"
-        " of the weight.",
-        "",
-        "| element | kind | x [m] | y [m] | gap [mm] | force [N] | k [N/m] | c [N s/m] |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for el in e["elements"]:
-        lines.append(
-            f"| {el['name']} | {el['kind']} | {el['x_m']:.3f} | {el['y_m']:.3f} | "
-            f"{el['gap_m'] * 1e3:.4f} | {el['force_N']:.1f} | {el['stiffness_N_per_m']:.4g} | "
-            f"{el['damping_N_s_per_m']:.4g} |")
-    for view, data in summary["modal_analysis"].items():
-        lines += ["", f"## Modes: {view}", "",
-                  "| # | f [Hz] | zeta | " + " | ".join(data["dofs"]) + " | description |",
-                  "|---" * (len(data["dofs"]) + 4) + "|"]
-        for m in data["modes"]:
-            zeta = "-" if m["damping_ratio"] is None else f"{m['damping_ratio']:.4f}"
-            shape = " | ".join(f"{m['shape'][d]:+.3f}" for d in data["dofs"])
-            lines.append(f"| {m['number']} | {m['frequency_hz']:.4g} | {zeta} | {shape} | "
-                         f"{m['description']} |")
-    modal_warnings = [w for data in summary["modal_analysis"].values() for w in data["warnings"]]
-    warnings = list(dict.fromkeys(s.get("warnings", []) + e.get("warnings", []) + modal_warnings))
-    if warnings:
-        lines += ["", "## Warnings", ""] + [f"- {w}" for w in warnings]
-    return "\n".join(lines) + "\n"
-
-
-def _cell(value: Any) -> str:
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    return str(value)

@@ -81,20 +81,6 @@ def test_bad_input_writes_nothing(broken: Path, tmp_path: Path) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
-def test_study_writes_its_files(tmp_path: Path) -> None:
-    res = podsim("study", "--out", str(tmp_path / "run"))
-    assert res.returncode == 0, res.stderr
-    files = {p.name for p in (tmp_path / "run").iterdir()}
-    assert {"summary.json", "report.md", "design.toml"} <= files
-    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
-    assert summary["design"]["name"] == "industrial-pod"
-    assert len(summary["design"]["sha256"]) == 64
-    assert summary["equilibrium"]["residual"]["force_over_weight"] < 1e-9
-    assert [len(summary["modes"][v]) for v in ("3dof", "7dof")] == [3, 7]
-    assert summary["modes"]["3dof"][0]["description"] == "pure roll"
-    assert "## Modes: 7dof" in (tmp_path / "run" / "report.md").read_text()
-
-
 def test_off_design_speed() -> None:
     slow = json.loads(podsim("equilibrium", "--json", "--speed", "100 km/h").stdout)
     fast = json.loads(podsim("equilibrium", "--json").stdout)

@@ -1,0 +1,14 @@
+"""The report layer: figures, the self-contained HTML report and the Markdown report.
+
+Everything here reads results (a study's ``summary`` dict, time-response Datasets, modal
+results) and turns them into files for people; nothing here computes physics.
+
+- :mod:`podsim.report.figures`: matplotlib figures (imported lazily, Agg backend, no pyplot
+  state) and :func:`~podsim.report.figures.png` to turn one into PNG bytes.
+- :mod:`podsim.report.html`: :func:`~podsim.report.html.render_html`, one HTML file with
+  inline CSS and the figures embedded as data URIs (opens offline, needs no JavaScript).
+- :mod:`podsim.report.markdown`: :func:`~podsim.report.markdown.render_markdown`.
+- :mod:`podsim.report.tables`: the rows both reports share (units at the edge, measures).
+- :mod:`podsim.report.browser`: a headless Chromium to load a report, dump its DOM and save a
+  screenshot (used by the tests).
+"""

@@ -1,0 +1,203 @@
+"""The study report as one self-contained HTML file.
+
+Everything is inside the file: inline CSS, the figures as ``data:image/png;base64`` URIs, no
+script, no font, no link to anything outside, so it opens offline and can be mailed or
+archived as it is. It carries no date, so the same study gives the same bytes. Every piece of
+text from the summary is escaped (:func:`html.escape`).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import struct
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from podsim.report import tables
+from podsim.report.tables import Table
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+_CSS = """
+body { font: 15px/1.45 system-ui, -apple-system, "Segoe UI", Helvetica, Arial, sans-serif;
+       color: #1b1f24; margin: 0; background: #f6f7f9; }
+main { max-width: 1240px; margin: 0 auto; padding: 24px 32px 64px; background: #fff; }
+h1 { font-size: 1.7em; margin: 0.2em 0 0.3em; }
+h2 { font-size: 1.3em; margin-top: 2em; border-bottom: 2px solid #d0d7de; padding-bottom: 4px; }
+h3 { font-size: 1.08em; margin-top: 1.4em; }
+nav ol { columns: 3; margin: 0.4em 0 1em; }
+dl.prov { display: grid; grid-template-columns: max-content auto; gap: 2px 16px; }
+dl.prov dt { font-weight: 600; } dl.prov dd { margin: 0; font-family: monospace; }
+.scroll { overflow-x: auto; margin: 0.6em 0 1em; }
+table { border-collapse: collapse; font-size: 0.86em; }
+p.tcap { font-weight: 600; margin: 1em 0 0.2em; font-size: 0.92em; }
+th, td { border: 1px solid #d0d7de; padding: 3px 8px; vertical-align: top; }
+th { background: #eef1f4; text-align: left; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+tbody tr:nth-child(even) { background: #f8f9fb; }
+.verdict { font-weight: 700; white-space: nowrap; }
+.holds { color: #116329; } .fails { color: #b42318; } .unjudged { color: #7d6608; }
+figure { margin: 1.4em 0; } figure img { max-width: 100%; height: auto;
+  border: 1px solid #d0d7de; } figcaption { font-size: 0.9em; color: #444; margin-top: 4px; }
+ul.warnings li { color: #7d4e00; }
+p.note { color: #555; font-size: 0.9em; }
+"""
+
+
+def render_html(summary: Mapping[str, Any], figures: Mapping[str, bytes], *,
+                captions: Mapping[str, str] | None = None,
+                sizing_rows: Sequence[Any] | None = None) -> str:
+    """The study report as one HTML document.
+
+    Parameters
+    ----------
+    summary : the study's summary (as written to ``summary.json``): ``podsim_version``,
+        ``design`` {``name``, ``sha256``}, and any of ``sizing``, ``equilibrium``,
+        ``stiffness``, ``modal_analysis``, ``maneuvers``, ``claims``, ``verification``,
+        ``warnings``; absent sections are left out.
+    figures : figure name -> PNG bytes, shown in this order.
+    captions : figure name -> caption; default :func:`podsim.report.figures.caption`.
+    sizing_rows : the sizing report's labelled rows (``label``, ``value``, ``unit``); without
+        them the sizing table is built from ``summary["sizing"]`` and its key suffixes.
+
+    Returns
+    -------
+    str
+        The HTML text (UTF-8), with no reference to any outside resource.
+
+    Raises
+    ------
+    ValueError
+        If a figure is not PNG data.
+    """
+    from podsim.report.figures import caption as default_caption
+
+    name = str(summary.get("design", {}).get("name", "design"))
+    sections: list[tuple[str, str, str]] = []  # (id, heading, body)
+    sections.append(("provenance", "Provenance", _provenance(summary)))
+    if "sizing" in summary or sizing_rows is not None:
+        sections.append(("sizing", "Sizing", _table(tables.sizing_table(summary, sizing_rows))))
+    if "equilibrium" in summary:
+        sections.append(("equilibrium", "Static equilibrium",
+                         _table(tables.equilibrium_overview(summary))
+                         + _table(tables.element_table(summary))))
+        sections.append(("stiffness", "Stiffness and damping per element kind",
+                         _table(tables.stiffness_table(summary))))
+    modes = tables.modes_tables(summary)
+    if modes:
+        body = "".join(f"<h3>{_e(view)}</h3>" + _table(t) for view, t in modes.items())
+        sections.append(("modes", "Modes", body))
+    maneuvers = tables.maneuver_tables(summary)
+    settings = tables.settings_table(summary)
+    if maneuvers or settings is not None:
+        body = (_table(settings) if settings is not None else "") + "".join(
+            _table(t) for t in maneuvers)
+        sections.append(("maneuvers", "Maneuvers", body))
+    sections.append(("claims", "The paper's claims 4–6", _claims(summary)))
+    if summary.get("verification") is not None:
+        sections.append(("verification", "Verification", _generic(summary["verification"])))
+    found = tables.warnings(summary)
+    if found:
+        items = "".join(f"<li>{_e(w)}</li>" for w in found)
+        sections.append(("warnings", "Warnings", f'<ul class="warnings">{items}</ul>'))
+    if figures:
+        caps = captions or {}
+        body = "".join(_figure(n, data, caps.get(n) or default_caption(n))
+                       for n, data in figures.items())
+        sections.append(("figures", "Figures", body))
+    nav = "".join(f'<li><a href="#{sid}">{_e(head)}</a></li>' for sid, head, _ in sections)
+    content = "".join(f'<section id="{sid}"><h2>{_e(head)}</h2>{body}</section>'
+                      for sid, head, body in sections)
+    return ("<!DOCTYPE html>\n"
+            '<html lang="en"><head><meta charset="utf-8">'
+            '<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>podsim study: {_e(name)}</title><style>{_CSS}</style></head>"
+            f"<body><main><h1>podsim study: {_e(name)}</h1>"
+            f"<nav><ol>{nav}</ol></nav>{content}</main></body></html>\n")
+
+
+def _e(text: Any) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _provenance(summary: Mapping[str, Any]) -> str:
+    design = summary.get("design", {})
+    rows = [("podsim version", summary.get("podsim_version", "unknown")),
+            ("design", design.get("name", "unknown")),
+            ("design sha256", design.get("sha256", "unknown"))]
+    if design.get("source") is not None:
+        rows.append(("design source", design["source"]))
+    views = list(summary.get("modal_analysis", {}))
+    if views:
+        rows.append(("models", ", ".join(views)))
+    solvers = sorted({str(m["solver"]) for m in summary.get("maneuvers") or [] if "solver" in m}
+                     | ({str(summary["maneuver_settings"]["solver"])}
+                        if "solver" in summary.get("maneuver_settings", {}) else set()))
+    if solvers:
+        rows.append(("time solver", ", ".join(solvers)))
+    items = "".join(f"<dt>{_e(k)}</dt><dd>{_e(v)}</dd>" for k, v in rows)
+    return (f'<dl class="prov">{items}</dl><p class="note">SI inside, mm and mrad at the edges; '
+            "pitch positive nose down. This report carries no date: the same design and "
+            "podsim version give the same file.</p>")
+
+
+def _table(t: Table) -> str:
+    numeric = t.numeric or [False] * len(t.headers)
+    head = "".join(f"<th>{_e(h)}</th>" for h in t.headers)
+    body = "".join(
+        "<tr>" + "".join(f'<td class="num">{_e(c)}</td>' if num else f"<td>{_e(c)}</td>"
+                         for c, num in zip(row, numeric, strict=True)) + "</tr>"
+        for row in t.rows)
+    cap = f'<p class="tcap">{_e(t.caption)}</p>' if t.caption else ""
+    return (f'{cap}<div class="scroll"><table><thead><tr>{head}</tr></thead>'
+            f"<tbody>{body}</tbody></table></div>")
+
+
+def _claims(summary: Mapping[str, Any]) -> str:
+    t = tables.claims_table(summary)
+    if t is None:
+        return '<p class="note">No claims were judged in this study.</p>'
+    classes = {"holds": "holds", "does not hold": "fails", "not judged": "unjudged"}
+    rows = "".join(
+        f"<tr><td>{_e(claim)}</td>"
+        f'<td class="verdict {classes.get(verdict, "unjudged")}">{_e(verdict)}</td>'
+        f"<td>{_e(evidence)}</td></tr>"
+        for claim, verdict, evidence in t.rows)
+    head = "".join(f"<th>{_e(h)}</th>" for h in t.headers)
+    return (f'<div class="scroll"><table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody>'
+            "</table></div>")
+
+
+def _generic(value: Any) -> str:
+    """Any JSON-like value: an object whose values are all tables becomes one sub-heading
+    each; anything else one table."""
+    if isinstance(value, Mapping) and value and all(
+            isinstance(v, Mapping | list | tuple) for v in value.values()):
+        return "".join(f"<h3>{_e(k)}</h3>" + _table(tables.generic_table(v))
+                       for k, v in value.items())
+    return _table(tables.generic_table(value))
+
+
+def png_size(data: bytes) -> tuple[int, int]:
+    """Width and height [px] from a PNG's header.
+
+    Raises
+    ------
+    ValueError
+        If ``data`` does not start with a PNG signature and IHDR chunk.
+    """
+    if len(data) < 24 or not data.startswith(_PNG_SIGNATURE) or data[12:16] != b"IHDR":
+        raise ValueError("not PNG data (no PNG signature and IHDR header)")
+    width, height = struct.unpack(">II", data[16:24])
+    return int(width), int(height)
+
+
+def _figure(name: str, data: bytes, text: str) -> str:
+    try:
+        width, height = png_size(data)
+    except ValueError as exc:
+        raise ValueError(f"figure '{name}': {exc}") from None
+    uri = "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+    return (f'<figure id="fig-{_e(name)}"><img src="{uri}" alt="{_e(text)}" width="{width}" '
+            f'height="{height}"><figcaption><b>{_e(name)}</b>: {_e(text)}</figcaption></figure>')
