@@ -143,6 +143,12 @@ def stiffness_rows(model: Any) -> list[dict[str, Any]]:
             for kind, els in kinds.items()]
 
 
+def _shape(value: float) -> str:
+    """A mode-shape component to 3 decimals; a value that rounds to zero prints as +0.000."""
+    text = f"{value:+.3f}"
+    return "+0.000" if text == "-0.000" else text
+
+
 def stiffness_table(summary: Mapping[str, Any]) -> Table:
     """``summary["stiffness"]`` (see :func:`stiffness_rows`) or, without it, the same figures
     from the equilibrium's cushions and arrays."""
@@ -173,7 +179,7 @@ def modes_tables(summary: Mapping[str, Any]) -> dict[str, Table]:
         for m in data["modes"]:
             zeta = "–" if m["damping_ratio"] is None else f"{m['damping_ratio']:.4f}"
             rows.append([str(m["number"]), f"{m['frequency_hz']:.4g}", zeta,
-                         *(f"{m['shape'][d]:+.3f}" for d in dofs), str(m["description"])])
+                         *(_shape(m["shape"][d]) for d in dofs), str(m["description"])])
         out[view] = Table(["#", "f [Hz]", "zeta", *dofs, "description"], rows,
                           [True] * (len(dofs) + 3) + [False])
     return out
