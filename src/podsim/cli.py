@@ -335,8 +335,11 @@ def simulate_cmd(
 ) -> None:
     """Response of a vibration model to an accelerating or braking maneuver (MODEL.md §9)."""
     from podsim.models.views import build
+    from podsim.outputs import check_folder
     from podsim.simulation import run, warnings
 
+    if out_dir is not None:
+        check_folder(out_dir)
     explicit = _at_speed(_with_changes(load_explicit(design)[0], settings), speed)
     prof = _profile(profile, mean_accel, duration, braking, jerk)
     names = {"model": "--model", "dt": "--dt", "t_end": "--t-end", "solver": "--solver"}

@@ -14,6 +14,13 @@ from podsim.errors import DesignError, Problem
 Content = str | bytes | Callable[[Path], object]
 
 
+def check_folder(out_dir: Path, option: str = "--out") -> None:
+    """Fail early, before any work, when ``out_dir`` cannot be a results folder."""
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise DesignError(Problem(option, str(out_dir), "exists and is not a folder"))
+
+
 def write_folder(out_dir: Path, files: dict[str, Content], option: str = "--out") -> list[Path]:
     """Write ``files`` (relative names, ``/`` for subfolders) into a fresh temporary folder
     next to ``out_dir``, then move each into place. Other files in ``out_dir`` are kept.
@@ -24,8 +31,7 @@ def write_folder(out_dir: Path, files: dict[str, Content], option: str = "--out"
         Naming ``option`` when the folder cannot be written.
     """
     out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise DesignError(Problem(option, str(out_dir), "exists and is not a folder"))
+    check_folder(out_dir, option)
     try:
         out_dir.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=".podsim-", dir=out_dir.parent))

@@ -15,7 +15,7 @@ from rich.console import Console
 
 from podsim import __version__
 from podsim.jsonsafe import dumps as dumps_json
-from podsim.outputs import write_folder
+from podsim.outputs import check_folder, write_folder
 
 #: The study's maneuvers (MODEL.md §9 and issue 4): each direction x these profiles.
 PROFILES = ("cruise", "constant", "linear", "scurve")
@@ -41,6 +41,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     from podsim.simulation import run, warnings
     from podsim.sizing import report
 
+    check_folder(out_dir)
     con = console or Console(quiet=True)
     runs_wanted = [(d, k) for d in DIRECTIONS for k in PROFILES]
     steps = ["load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
