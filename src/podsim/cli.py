@@ -458,10 +458,9 @@ def study_cmd(
     design: Annotated[str, typer.Option("--design", help="Preset or file.")] = DEFAULT_DESIGN,
     out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("results"),
 ) -> None:
-    """The main job on a design: sizing and static equilibrium, written to --out.
-
-    Later stages (modes, maneuvers, report figures) join as they are built.
-    """
+    """The main job on a design: sizing, equilibrium, stiffness, 3-DOF and 7-DOF modes, eight
+    maneuvers (accelerating and braking x cruise, constant, linear, S-curve at 0.5 g mean over
+    10 s), the paper's claims 4-6, figures and an HTML report, written to --out."""
     from podsim.study import run_study
 
     run_study(design, out_dir, console=out)
