@@ -18,12 +18,14 @@ from rich.text import Text
 from podsim.cfd.cli import app as cfd_app
 from podsim.errors import DesignError, PodsimError, Problem, SolverError
 from podsim.jsonsafe import dumps
+from podsim.verify.cli import verify_command
 
 app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
                   no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
 design_app = typer.Typer(help="Design files: show, validate, size.", no_args_is_help=True)
 app.add_typer(design_app, name="design")
 app.add_typer(cfd_app, name="cfd")
+app.command("verify")(verify_command)
 
 # Wide tables when piped (rich would fold them to 80 columns).
 out = Console(width=None if sys.stdout.isatty() else 140)

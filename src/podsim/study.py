@@ -3,7 +3,9 @@
 Everything is computed before anything is written, so a bad design leaves no partial output:
 the sizing, the static equilibrium, the 3-DOF and 7-DOF modes, the maneuvers (accelerating and
 braking x cruise, constant, linear and S-curve at 0.5 g mean over 10 s, on the 7-DOF model,
-simulated to 15 s) and the paper's claims 4-6 checked on them.
+simulated to 15 s), the paper's claims 4-6 checked on them, the Table 2 check of both views
+against MuJoCo and a Kane's-method model (issue 5; skipped, and said so, without the ``verify``
+extra), the figures and the reports.
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     con = console or Console(quiet=True)
     runs_wanted = [(d, k) for d in DIRECTIONS for k in PROFILES]
     steps = ["load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
-             "claims", "figures", "write results"]
+             "claims", "verification (MuJoCo, sympy)", "figures", "write results"]
     with con.status("") as status:
 
         def step(i: int, extra: str = "") -> None:
@@ -72,6 +74,8 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             entries.append(entry)
         step(5)
         claims = check(runs)
+        step(6)
+        verification = _verification(equilibrium)
         summary = {
             "podsim_version": __version__,
             "design": {"name": explicit.name, "sha256": design_hash(explicit),
@@ -88,10 +92,11 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
                                   "solver": "exact"},
             "claims": claims,
             "maneuver_warnings": warnings(entries),
+            "verification": verification,
         }
-        step(6)
-        figures = study_figures(explicit, equilibrium, modal, runs)
         step(7)
+        figures = study_figures(explicit, equilibrium, modal, runs)
+        step(8)
         results = combine(runs)
         files: dict[str, Any] = {
             "design.toml": dumps(explicit),
@@ -107,3 +112,17 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     con.print(f"study of '{explicit.name}' written to {out_dir}/ ({', '.join(shown)})",
               highlight=False)
     return summary
+
+
+def _verification(equilibrium: Any) -> dict[str, Any]:
+    """The paper's Table 2 check (issue 5) for the 3-DOF and 7-DOF views, or why it was not
+    run (MuJoCo or sympy missing: the ``verify`` extra)."""
+    from podsim.errors import MissingDependency
+
+    try:
+        from podsim.verify.compare import verify
+
+        return {"views": {view: verify(equilibrium, view).to_dict()
+                          for view in ("3dof", "7dof")}}
+    except MissingDependency as exc:
+        return {"skipped": str(exc)}

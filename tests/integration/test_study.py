@@ -83,6 +83,15 @@ def test_summary_reflects_claims_4_to_6(summary: dict[str, Any]) -> None:
                         "5b (braking)": False, "6 (braking)": True}
 
 
+def test_summary_has_the_verification_table(summary: dict[str, Any]) -> None:
+    pytest.importorskip("mujoco", reason="the verify extra is not installed")
+    views = summary["verification"]["views"]
+    assert set(views) == {"3dof", "7dof"}
+    for data in views.values():
+        assert data["passed"] is True
+        assert data["time_response"]["reference"].startswith("podsim simulate")
+
+
 def test_results_netcdf_holds_every_run(study: Path, summary: dict[str, Any]) -> None:
     import xarray as xr
 

@@ -58,7 +58,13 @@ def built(design: Design, intent: Intent) -> tuple[dict[str, Any], list[Any]]:
             {"claim": "4. cruise gives zero vibration", "holds": True, "evidence": "peak 0 m"},
             {"claim": "5. constant beats linear", "holds": False, "evidence": EVIL},
             {"claim": "6. magnets peak within 1 s", "holds": None, "evidence": "not run"}],
-        "verification": {"mujoco": [{"mode": 1, "podsim_hz": 3.28006, "mujoco_hz": 3.28007}]},
+        "verification": {"views": {"3dof": {
+            "modes": [{"mode": 1, "rigid": False, "description": "pure roll",
+                       "f_ours_hz": 3.28006, "f_mujoco_hz": 3.28007, "f_symbolic_hz": 3.28006,
+                       "rel_error_mujoco": 3.0e-6, "rel_error_symbolic": 0.0,
+                       "mac_mujoco": 0.9999991, "mac_symbolic": 1.0}],
+            "checks": [{"name": "frequency, ours vs MuJoCo (relative)", "value": 3.0e-6,
+                        "limit": 0.005, "passed": True}]}}},
         "warnings": [EVIL],
     }
     return summary, rep.rows
@@ -180,7 +186,7 @@ def test_tables_hold_the_summary_numbers(built: tuple[dict[str, Any], list[Any]]
     assert "0.2037" in man  # dynamic peak of the third DOF, body pitch (x 3) [mrad]
     assert "body pitch [mrad]" in man and "rear heave [mm]" in man
     ver = section_text(page, "verification")
-    assert "mujoco" in ver and "3.28007" in ver
+    assert "MuJoCo" in ver and "3.28007" in ver and "0.999999" in ver and "pass" in ver
 
 
 def test_claims_verdicts(page: str) -> None:

@@ -95,8 +95,11 @@ def render_html(summary: Mapping[str, Any], figures: Mapping[str, bytes], *,
             _table(t) for t in maneuvers)
         sections.append(("maneuvers", "Maneuvers", body))
     sections.append(("claims", "The paper's claims 4–6", _claims(summary)))
-    if summary.get("verification") is not None:
-        sections.append(("verification", "Verification", _generic(summary["verification"])))
+    checks = tables.verification_tables(summary)
+    skipped = (summary.get("verification") or {}).get("skipped")
+    if checks or skipped:
+        body = "".join(_table(t) for t in checks) or f"<p>Not run: {_e(skipped)}</p>"
+        sections.append(("verification", "Verification against MuJoCo and sympy", body))
     found = tables.warnings(summary)
     if found:
         items = "".join(f"<li>{_e(w)}</li>" for w in found)
@@ -167,16 +170,6 @@ def _claims(summary: Mapping[str, Any]) -> str:
     head = "".join(f"<th>{_e(h)}</th>" for h in t.headers)
     return (f'<div class="scroll"><table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody>'
             "</table></div>")
-
-
-def _generic(value: Any) -> str:
-    """Any JSON-like value: an object whose values are all tables becomes one sub-heading
-    each; anything else one table."""
-    if isinstance(value, Mapping) and value and all(
-            isinstance(v, Mapping | list | tuple) for v in value.values()):
-        return "".join(f"<h3>{_e(k)}</h3>" + _table(tables.generic_table(v))
-                       for k, v in value.items())
-    return _table(tables.generic_table(value))
 
 
 def png_size(data: bytes) -> tuple[int, int]:

@@ -56,8 +56,14 @@ def render_markdown(summary: Mapping[str, Any], sizing_rows: Sequence[Any] | Non
     lines += ["## The paper's claims 4–6", ""]
     lines += ([*_table(claims), ""] if claims is not None
               else ["No claims were judged in this study.", ""])
-    if summary.get("verification") is not None:
-        lines += ["## Verification", "", *_generic(summary["verification"]), ""]
+    checks = tables.verification_tables(summary)
+    skipped = (summary.get("verification") or {}).get("skipped")
+    if checks or skipped:
+        lines += ["## Verification against MuJoCo and sympy", ""]
+        for t in checks:
+            lines += [f"**{t.caption}**", "", *_table(t), ""]
+        if not checks:
+            lines += [f"Not run: {_cell(str(skipped))}", ""]
     found = tables.warnings(summary)
     if found:
         lines += ["## Warnings", "", *(f"- {_cell(w)}" for w in found), ""]
@@ -84,13 +90,3 @@ def _table(t: Table) -> list[str]:
            "|---" * len(t.headers) + "|"]
     out += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in t.rows]
     return out
-
-
-def _generic(value: Any) -> list[str]:
-    if isinstance(value, Mapping) and value and all(
-            isinstance(v, Mapping | list | tuple) for v in value.values()):
-        out: list[str] = []
-        for key, sub in value.items():
-            out += [f"### {_cell(key)}", "", *_table(tables.generic_table(sub)), ""]
-        return out[:-1]
-    return _table(tables.generic_table(value))

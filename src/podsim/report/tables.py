@@ -8,7 +8,6 @@ so a summary from an older study (no maneuvers, no claims) still renders.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -237,6 +236,30 @@ def maneuver_tables(summary: Mapping[str, Any]) -> list[Table]:
     return out
 
 
+def verification_tables(summary: Mapping[str, Any]) -> list[Table]:
+    """The paper's Table 2 check per view (``summary["verification"]["views"]``, each as
+    :meth:`podsim.verify.compare.Verification.to_dict`): per mode our frequency, MuJoCo's and
+    the symbolic model's, their relative errors and MACs; then the targets. Empty when the
+    study has no verification."""
+    views = (summary.get("verification") or {}).get("views") or {}
+    out = []
+    for view, data in views.items():
+        rows = [[str(m["mode"]), fmt(m["f_ours_hz"], ".6g"), fmt(m["f_mujoco_hz"], ".6g"),
+                 fmt(m["f_symbolic_hz"], ".6g"), fmt(m["rel_error_mujoco"], ".2e"),
+                 fmt(m["rel_error_symbolic"], ".2e"), fmt(m["mac_mujoco"], ".6f"),
+                 fmt(m["mac_symbolic"], ".6f"), str(m["description"])]
+                for m in data["modes"]]
+        out.append(Table(["#", "f ours [Hz]", "f MuJoCo [Hz]", "f symbolic [Hz]",
+                          "MuJoCo / ours − 1", "symbolic / ours − 1", "MAC MuJoCo",
+                          "MAC symbolic", "mode"], rows, [True] * 8 + [False],
+                         f"{view}: our matrices against MuJoCo and the Kane-method model"))
+        checks = [[str(c["name"]), fmt(c["value"], ".3g"), fmt(c["limit"], "g"),
+                   "pass" if c["passed"] else "FAIL"] for c in data["checks"]]
+        out.append(Table(["target", "measured", "limit", "result"], checks,
+                         [False, True, True, False], f"{view}: issue 5's targets"))
+    return out
+
+
 def settings_table(summary: Mapping[str, Any]) -> Table | None:
     """``summary["maneuver_settings"]`` (model, mean, duration, end time, jerk limit, solver),
     units read off the keys; None when absent."""
@@ -267,27 +290,6 @@ def verdict(holds: Any) -> str:
     if holds is None:
         return "not judged"
     return "holds" if holds else "does not hold"
-
-
-def generic_table(value: Any) -> Table:
-    """Any JSON-like value as a table: a list of objects (union of keys as columns), an object
-    (key, value) or a list of scalars; nested values are shown as compact JSON."""
-    if isinstance(value, Mapping):
-        return Table(["item", "value"], [[str(k), _cell(v)] for k, v in value.items()],
-                     [False, False])
-    if isinstance(value, list | tuple) and value and all(isinstance(v, Mapping) for v in value):
-        keys = list(dict.fromkeys(k for v in value for k in v))
-        return Table([str(k) for k in keys], [[_cell(v.get(k)) for k in keys] for v in value],
-                     [False] * len(keys))
-    if isinstance(value, list | tuple):
-        return Table(["value"], [[_cell(v)] for v in value], [False])
-    return Table(["value"], [[_cell(value)]], [False])
-
-
-def _cell(value: Any) -> str:
-    if isinstance(value, Mapping | list | tuple):
-        return json.dumps(value, separators=(", ", ": "), default=str)
-    return fmt(value, ".6g")
 
 
 def warnings(summary: Mapping[str, Any]) -> list[str]:
