@@ -12,7 +12,7 @@ from podsim.cli import load_explicit
 from podsim.equilibrium import Equilibrium, solve
 from podsim.errors import DesignError
 from podsim.massprops import mass_properties
-from podsim.verify import BODY, PodDescription, describe
+from podsim.verify.pod import BODY, PodDescription, describe
 
 mujoco = pytest.importorskip("mujoco", reason="MuJoCo is the 'verify' extra (podsim[verify])")
 

@@ -17,7 +17,7 @@ from podsim.cli import load_explicit
 from podsim.constants import G0
 from podsim.equilibrium import Equilibrium, solve
 from podsim.models.views import build
-from podsim.verify import describe
+from podsim.verify.pod import describe
 
 pytest.importorskip("mujoco", reason="MuJoCo is the 'verify' extra (podsim[verify])")
 

@@ -15,7 +15,7 @@ from podsim.analysis.modal import modes
 from podsim.cli import load_explicit
 from podsim.equilibrium import Equilibrium, solve
 from podsim.models.views import build
-from podsim.verify import describe
+from podsim.verify.pod import describe
 
 sympy = pytest.importorskip("sympy", reason="sympy is the 'verify' extra (podsim[verify])")
 

@@ -60,8 +60,8 @@ def verify_command(design: DesignArg = "industrial-pod", model: ModelOpt = "3dof
 
 def _run(design: str, model: str) -> Any:
     from podsim.cli import load_explicit
-    from podsim.verify import VIEWS
     from podsim.verify.compare import verify
+    from podsim.verify.pod import VIEWS
 
     if model not in VIEWS:
         raise DesignError(Problem("--model", model, f"must be one of {', '.join(VIEWS)}"))

@@ -42,8 +42,9 @@ from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
 from podsim.jsonsafe import plain
 from podsim.models.linear import LinearModel
-from podsim.verify import describe, mujoco_model, symbolic
+from podsim.verify import mujoco_model, symbolic
 from podsim.verify.mujoco_model import MujocoPod, MujocoSettings
+from podsim.verify.pod import describe
 
 #: Issue 5's targets. MuJoCo: 0.5 % (it uses exact rotations about its own exact balance, so
 #: it may differ from podsim's small-angle trim by the trim angle squared ~1e-7, far below).

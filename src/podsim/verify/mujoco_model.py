@@ -51,7 +51,7 @@ from scipy.linalg import eig
 
 from podsim.constants import G0
 from podsim.errors import MissingDependency
-from podsim.verify import BODY, BodySpec, ElementSpec, PodDescription
+from podsim.verify.pod import BODY, BodySpec, ElementSpec, PodDescription
 
 #: [kg m^2] inertia of the modules' point masses in the 7-DOF model (slide joints only: unused).
 POINT_INERTIA = 1e-6
