@@ -327,8 +327,12 @@ def simulate_cmd(
     dt: Annotated[str | None, typer.Option(
         "--dt", help="Output step [default: 20 samples per period of the highest mode].")
     ] = None,
-    solver: Annotated[str, typer.Option("--solver", help="exact (expm, first-order hold) or "
-                                        "ode (solve_ivp Radau).")] = "exact",
+    solver: Annotated[str | None, typer.Option(
+        "--solver", help="exact (expm, first-order hold), ode (solve_ivp Radau) or lsoda "
+                         "[default: exact; lsoda with --nonlinear].")] = None,
+    nonlinear: Annotated[bool, typer.Option(
+        "--nonlinear", help="Keep the cushion and EDS force laws (large gap changes, speed "
+                            "changes); stops at a touchdown.")] = False,
     out_dir: Annotated[Path | None, typer.Option(
         "--out", help="Write results.nc, results.csv and summary.json here.")] = None,
     as_json: JsonOpt = False,
@@ -336,6 +340,7 @@ def simulate_cmd(
     settings: SetOpt = None,
 ) -> None:
     """Response of a vibration model to an accelerating or braking maneuver (MODEL.md §9)."""
+    from podsim.models.nonlinear import build_nonlinear
     from podsim.models.views import build
     from podsim.outputs import check_folder
     from podsim.simulation import run, warnings
@@ -346,7 +351,7 @@ def simulate_cmd(
     prof = _profile(profile, mean_accel, duration, braking, jerk)
     names = {"model": "--model", "dt": "--dt", "t_end": "--t-end", "solver": "--solver"}
     with _options_named(names):
-        lm = build(explicit, model)
+        lm = build_nonlinear(explicit, model) if nonlinear else build(explicit, model)
         ds, entry = run(lm, prof, t_end=_time("--t-end", t_end), dt=_time("--dt", dt),
                         solver=solver)
     data = _run_summary(explicit, entry, ds)
@@ -434,7 +439,9 @@ def _write_run(out_dir: Path, ds: Any, data: dict[str, Any]) -> None:
 
 def print_run(data: dict[str, Any]) -> None:
     e = data["maneuver"]
-    table = Table(title=f"{e['name']} on the {e['model']} model of '{data['design']['name']}': "
+    kind = "nonlinear " if e.get("nonlinear") else ""
+    table = Table(title=f"{e['name']} on the {kind}{e['model']} model of "
+                        f"'{data['design']['name']}': "
                         f"mean {e['mean_accel_m_s2']:.4g} m/s^2 over {e['duration_s']:.4g} s, "
                         f"simulated to {e['t_end_s']:.4g} s")
     for col in ("signal", "peak", "dynamic peak", "settling [s]", "peak at [s]"):

@@ -17,10 +17,11 @@ from podsim.analysis.maneuvers import Profile
 from podsim.analysis.measures import measures
 from podsim.analysis.timeresponse import simulate
 from podsim.models.linear import LinearModel
+from podsim.models.nonlinear import NonlinearModel
 
 
-def run(model: LinearModel, profile: Profile, t_end: float | None = None,
-        dt: float | None = None, solver: str = "exact") -> tuple[Any, dict[str, Any]]:
+def run(model: LinearModel | NonlinearModel, profile: Profile, t_end: float | None = None,
+        dt: float | None = None, solver: str | None = None) -> tuple[Any, dict[str, Any]]:
     """(labelled response, summary entry) of ``model`` under ``profile``."""
     ds = simulate(model, profile, t_end=t_end, dt=dt, solver=solver)
     return ds, entry(ds, profile)
@@ -29,7 +30,8 @@ def run(model: LinearModel, profile: Profile, t_end: float | None = None,
 def entry(ds: Any, profile: Profile) -> dict[str, Any]:
     """The summary entry of a run (see the module docstring)."""
     found = measures(ds)
-    limit = touchdown_free_scale(ds)
+    # The scaling argument holds for the linear model only.
+    limit = (None, None) if ds.attrs.get("nonlinear") else touchdown_free_scale(ds)
     mean = profile.mean
     return {
         "name": profile.name,
@@ -44,6 +46,8 @@ def entry(ds: Any, profile: Profile) -> dict[str, Any]:
         **found,
         "touchdown_free_mean_accel_m_s2": None if limit[0] is None else abs(mean) * limit[0],
         "limiting_element": limit[1],
+        "nonlinear": bool(ds.attrs.get("nonlinear")),
+        "touchdown_element": str(ds.attrs.get("touchdown_element", "")) or None,
         "peak_time_s": {str(d): float(ds["time"].values[np.argmax(np.abs(col))])
                         for d, col in zip(ds["dof"].values, ds["displacement"].values.T,
                                           strict=True)},
@@ -76,7 +80,11 @@ def warnings(entries: list[dict[str, Any]]) -> list[str]:
     """Plain-words warnings for runs whose gaps close (the linear model knows no contact)."""
     out = []
     for e in entries:
-        if e["touchdown"]:
+        if e["touchdown"] and e.get("touchdown_time_s") is not None:
+            out.append(f"{e['name']} (nonlinear {e['model']}): the gap of "
+                       f"{e.get('touchdown_element') or 'an element'} closes at "
+                       f"{e['touchdown_time_s']:.3f} s; the run stops there (no contact law).")
+        elif e["touchdown"]:
             safe = e["touchdown_free_mean_accel_m_s2"]
             out.append(
                 f"{e['name']}: the gap of {e['limiting_element']} closes (min cushion gap "

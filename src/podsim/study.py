@@ -35,6 +35,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     from podsim.cli import load_explicit
     from podsim.design import design_hash, dumps
     from podsim.equilibrium import solve
+    from podsim.models.nonlinear import build_nonlinear
     from podsim.models.views import build
     from podsim.report.figures import study_figures
     from podsim.report.html import render_html
@@ -47,7 +48,8 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     con = console or Console(quiet=True)
     runs_wanted = [(d, k) for d in DIRECTIONS for k in PROFILES]
     steps = ["load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
-             "claims", "verification (MuJoCo, sympy)", "figures", "write results"]
+             "nonlinear check", "claims", "verification (MuJoCo, sympy)", "figures",
+             "write results"]
     with con.status("") as status:
 
         def step(i: int, extra: str = "") -> None:
@@ -72,9 +74,13 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             ds, entry = run(models["7dof"], profile, t_end=T_END)
             runs[profile.name] = ds
             entries.append(entry)
-        step(5)
-        claims = check(runs)
+        nonlinear = build_nonlinear(equilibrium, "7dof")
+        for n, entry in enumerate(entries, start=1):
+            step(5, f": {entry['name']} ({n}/{len(entries)})")
+            entry["nonlinear_check"] = _nonlinear_check(nonlinear, entry)
         step(6)
+        claims = check(runs)
+        step(7)
         verification = _verification(equilibrium)
         summary = {
             "podsim_version": __version__,
@@ -94,9 +100,9 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             "maneuver_warnings": warnings(entries),
             "verification": verification,
         }
-        step(7)
-        figures = study_figures(explicit, equilibrium, modal, runs)
         step(8)
+        figures = study_figures(explicit, equilibrium, modal, runs)
+        step(9)
         results = combine(runs)
         files: dict[str, Any] = {
             "design.toml": dumps(explicit),
@@ -126,3 +132,21 @@ def _verification(equilibrium: Any) -> dict[str, Any]:
                           for view in ("3dof", "7dof")}}
     except MissingDependency as exc:
         return {"skipped": str(exc)}
+
+
+def _nonlinear_check(model: Any, entry: dict[str, Any]) -> dict[str, Any]:
+    """The same maneuver on the nonlinear 7-DOF model (gap force laws kept, speed-dependent
+    EDS; :mod:`podsim.models.nonlinear`): does it touch down, and what margin is left."""
+    from podsim.analysis import maneuvers
+    from podsim.simulation import run
+
+    if entry["profile"] == "cruise":
+        return {"touchdown": False, "min_cushion_gap_m": entry["min_cushion_gap_m"],
+                "min_magnet_gap_m": entry["min_magnet_gap_m"], "touchdown_time_s": None,
+                "touchdown_element": None, "note": "cruise: at rest in both models"}
+    profile = maneuvers.standard(entry["profile"], MEAN_ACCEL, DURATION,
+                                 entry["direction"] == "braking")
+    _, found = run(model, profile, t_end=T_END)
+    keys = ("touchdown", "touchdown_time_s", "touchdown_element", "min_cushion_gap_m",
+            "min_magnet_gap_m", "peak")
+    return {k: found[k] for k in keys}

@@ -83,6 +83,14 @@ def test_summary_reflects_claims_4_to_6(summary: dict[str, Any]) -> None:
                         "5b (braking)": False, "6 (braking)": True}
 
 
+def test_summary_has_the_nonlinear_check(summary: dict[str, Any], study: Path) -> None:
+    by = {m["name"]: m["nonlinear_check"] for m in summary["maneuvers"]}
+    assert by["braking-constant"]["touchdown"] is True
+    assert by["braking-constant"]["touchdown_time_s"] < 1.0
+    assert by["accelerating-cruise"]["touchdown"] is False
+    assert "linear against nonlinear cushion law" in (study / "report.md").read_text()
+
+
 def test_summary_has_the_verification_table(summary: dict[str, Any]) -> None:
     pytest.importorskip("mujoco", reason="the verify extra is not installed")
     views = summary["verification"]["views"]

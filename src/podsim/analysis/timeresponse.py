@@ -9,9 +9,10 @@ B = [0; M^-1 b]. Two solvers share one call and one result:
   inverse of A, so rigid modes are fine). The profile's knots are added to the step grid, so
   the solution is exact to round-off for every piecewise-linear profile, jumps included
   (the state is continuous across a jump in a; only q'' jumps).
-* ``ode``: scipy ``solve_ivp`` (Radau by default: implicit, stiff-capable), restarted at each
-  knot so no step straddles a kink. It serves models the exact path cannot (none today: the
-  nonlinear and speed-dependent models are future work) and cross-checks the exact path.
+* ``ode`` / ``lsoda``: scipy ``solve_ivp`` (Radau: implicit; LSODA: switches to BDF when
+  stiff), restarted at each knot so no step straddles a kink. They serve the nonlinear,
+  speed-dependent model (:mod:`podsim.models.nonlinear`: the gap force laws kept, a terminal
+  event at touchdown) and cross-check the exact path.
 
 The result is an ``xarray.Dataset`` with every DOF's displacement, velocity and acceleration,
 its quasi-static and dynamic parts, every gap and element force, the profile and provenance.
@@ -33,6 +34,7 @@ from scipy.integrate import solve_ivp
 from podsim.analysis.maneuvers import Profile
 from podsim.errors import DesignError, Problem, SolverError
 from podsim.models.linear import LinearModel
+from podsim.models.nonlinear import NonlinearModel, NonlinearSystem
 
 
 @dataclass(frozen=True)
@@ -51,6 +53,13 @@ class StateSpace:
         b = np.concatenate([np.zeros(n), np.linalg.solve(model.M, model.b)])
         return cls(a, b)
 
+    @property
+    def jacobian(self) -> np.ndarray:
+        return self.A
+
+    def derivative(self, t: float, x: np.ndarray, a: float) -> np.ndarray:
+        return np.asarray(self.A @ x + self.B * a)
+
 
 class Solver(Protocol):
     """A time solver: states at ``times`` for a piecewise-linear input, from ``x0``."""
@@ -58,8 +67,8 @@ class Solver(Protocol):
     @property
     def name(self) -> str: ...
 
-    def solve(self, system: StateSpace, profile: Profile, times: np.ndarray,
-              x0: np.ndarray) -> np.ndarray: ...
+    def solve(self, system: Any, profile: Profile, times: np.ndarray,
+              x0: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]: ...
 
     def describe(self) -> dict[str, Any]: ...
 
@@ -74,7 +83,7 @@ class ExactSolver:
         return {"solver": self.name, "method": "expm first-order hold (Van Loan)"}
 
     def solve(self, system: StateSpace, profile: Profile, times: np.ndarray,
-              x0: np.ndarray) -> np.ndarray:
+              x0: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
         knots = profile.breakpoints()
         knots = knots[(knots > times[0]) & (knots < times[-1])]
         grid = np.union1d(times, knots)
@@ -93,7 +102,7 @@ class ExactSolver:
             slope = (a_end[i] - a_start[i]) / h[i]
             x = phi @ x + g0 * a_start[i] + g1 * slope
             out[i + 1] = x
-        return out[keep]
+        return out[keep], {}
 
 
 def _hold_matrices(system: StateSpace, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -118,13 +127,17 @@ class OdeSolver:
     def describe(self) -> dict[str, Any]:
         return {"solver": self.name, "method": self.method, "rtol": self.rtol, "atol": self.atol}
 
-    def solve(self, system: StateSpace, profile: Profile, times: np.ndarray,
-              x0: np.ndarray) -> np.ndarray:
+    def solve(self, system: Any, profile: Profile, times: np.ndarray,
+              x0: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
+        """States at ``times`` and what happened; for a system with a ``touchdown`` event the
+        rows after the event are NaN (the run stops there) and the info holds its time and
+        the smallest gap's element."""
         knots = profile.breakpoints()
         edges = np.union1d([times[0], times[-1]], knots[(knots > times[0]) & (knots < times[-1])])
-        out = np.empty((times.size, x0.size))
+        out = np.full((times.size, x0.size), np.nan)
         out[0] = x = x0
-        a_mat, b_vec = system.A, system.B
+        jac = system.jacobian
+        events = [_terminal(system.touchdown)] if hasattr(system, "touchdown") else None
         for t0, t1 in itertools.pairwise(edges):
             # Inside (t0, t1) a(t) is one straight line: evaluate it from its end values so the
             # right-hand side is smooth on the whole interval, ends included.
@@ -133,21 +146,41 @@ class OdeSolver:
 
             def rhs(t: float, x: np.ndarray, t0: float = t0, t1: float = t1, a0: float = a0,
                     a1: float = a1) -> np.ndarray:
-                return np.asarray(a_mat @ x + b_vec * (a0 + (a1 - a0) * (t - t0) / (t1 - t0)))
+                return np.asarray(system.derivative(t, x, a0 + (a1 - a0) * (t - t0) / (t1 - t0)))
 
             inside = (times > t0) & (times <= t1)
             t_eval = np.union1d(times[inside], [t1])
             sol = solve_ivp(rhs, (t0, t1), x, method=self.method, t_eval=t_eval,
-                            rtol=self.rtol, atol=self.atol, jac=lambda t, x: a_mat)
+                            rtol=self.rtol, atol=self.atol, jac=lambda t, x: jac, events=events)
             if not sol.success:
                 raise SolverError(f"solve_ivp ({self.method}) failed on [{t0}, {t1}] s: "
                                   f"{sol.message}")
-            out[inside] = sol.y.T[np.isin(t_eval, times[inside])]
+            got = np.isin(times, sol.t) & inside
+            out[got] = sol.y.T[np.isin(sol.t, times[got])]
+            if sol.status == 1:  # the touchdown event ended the run
+                t_hit, x_hit = float(sol.t_events[0][0]), sol.y_events[0][0]
+                return out, {"touchdown_time_s": t_hit,
+                             "touchdown_element": system.closest(x_hit)}
             x = sol.y[:, -1]
-        return out
+        return out, {}
 
 
-SOLVERS: dict[str, Solver] = {"exact": ExactSolver(), "ode": OdeSolver()}
+def _terminal(event: Any) -> Any:
+    def touchdown(t: float, x: np.ndarray) -> float:
+        return float(event(t, x))
+
+    touchdown.terminal = True  # type: ignore[attr-defined]
+    touchdown.direction = -1  # type: ignore[attr-defined]
+    return touchdown
+
+
+#: ``exact``: linear models only. ``ode``: Radau, implicit, for stiff problems and the tight
+#: cross-check of the exact path. ``lsoda``: LSODA, which switches between non-stiff (Adams)
+#: and stiff (BDF) methods by itself; the default for nonlinear models, ~7 times faster than
+#: Radau on them at the same answer (they are mildly stiff: 40 Hz at zeta 0.2 at most).
+SOLVERS: dict[str, Solver] = {"exact": ExactSolver(), "ode": OdeSolver(),
+                              "lsoda": OdeSolver(name="lsoda", method="LSODA", rtol=1e-9,
+                                                 atol=1e-15)}
 
 
 def default_dt(model: LinearModel) -> float:
@@ -163,18 +196,20 @@ def default_dt(model: LinearModel) -> float:
     return float(max(m for m in (1.0, 2.0, 5.0) if m <= mant + 1e-12) * 10**exp)
 
 
-def simulate(model: LinearModel, profile: Profile, t_end: float | None = None,
-             dt: float | None = None, solver: str = "exact",
+def simulate(model: LinearModel | NonlinearModel, profile: Profile, t_end: float | None = None,
+             dt: float | None = None, solver: str | None = None,
              x0: np.ndarray | None = None) -> Any:
     """Response of ``model`` to ``profile`` from ``x0`` (default: rest at equilibrium).
 
     Parameters
     ----------
-    model : the linear model (any view).
+    model : a linear model (any view), or a :class:`~podsim.models.nonlinear.NonlinearModel`
+        (gap force laws kept; needs the ``ode`` solver; stops at a touchdown).
     profile : the maneuver a(t) [m/s^2].
     t_end : end of the simulation [s]; default 1.5 T (MODEL.md §9: T = 10 s -> 15 s).
     dt : output step [s]; default :func:`default_dt`.
-    solver : a key of :data:`SOLVERS`.
+    solver : a key of :data:`SOLVERS`; default ``exact`` for a linear model, ``lsoda`` for a
+        nonlinear one.
     x0 : initial state [q, q'] (2n), default zeros.
 
     Returns
@@ -182,32 +217,44 @@ def simulate(model: LinearModel, profile: Profile, t_end: float | None = None,
     xarray.Dataset
         Labelled response; see the module docstring and :func:`dataset`.
     """
+    nonlinear = isinstance(model, NonlinearModel)
+    lin = model.linear if isinstance(model, NonlinearModel) else model
+    solver = ("lsoda" if nonlinear else "exact") if solver is None else solver
     t_end = 1.5 * profile.duration if t_end is None else float(t_end)
-    dt = default_dt(model) if dt is None else float(dt)
+    dt = default_dt(lin) if dt is None else float(dt)
     if not (math.isfinite(t_end) and t_end > 0.0):
         raise DesignError(Problem("t_end", t_end, "must be a finite time > 0 s"))
     if not (math.isfinite(dt) and 0.0 < dt <= t_end):
         raise DesignError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
     if solver not in SOLVERS:
         raise DesignError(Problem("solver", solver, f"must be one of {', '.join(SOLVERS)}"))
+    if nonlinear and solver == "exact":
+        raise DesignError(Problem("solver", solver, "the exact solver needs a linear model; "
+                                  "a nonlinear model runs with the lsoda or ode solver"))
     steps = round(t_end / dt)
     if steps > 2_000_000:
         raise DesignError(Problem("dt", dt, f"gives {steps} steps to {t_end:g} s; "
                                   "use at most 2,000,000"))
     times = np.linspace(0.0, steps * dt, steps + 1)
-    n = model.size
+    n = lin.size
     x_init = np.zeros(2 * n) if x0 is None else np.asarray(x0, dtype=float)
     if x_init.shape != (2 * n,):
         raise DesignError(Problem("x0", x_init.shape, f"must have 2 x {n} = {2 * n} entries"))
-    system = StateSpace.from_model(model)
+    system: Any = NonlinearSystem(model, profile) if isinstance(model, NonlinearModel) \
+        else StateSpace.from_model(model)
     engine = SOLVERS[solver]
-    states = engine.solve(system, profile, times, x_init)
-    settings = {"t_end_s": float(times[-1]), "dt_s": dt, **engine.describe()}
-    return dataset(model, profile, times, states, settings)
+    states, info = engine.solve(system, profile, times, x_init)
+    settings = {"t_end_s": float(times[-1]), "dt_s": dt, "nonlinear": nonlinear,
+                **engine.describe()}
+    ds = dataset(model, profile, times, states, settings)
+    if "touchdown_time_s" in info:
+        ds.attrs["touchdown_time_s"] = info["touchdown_time_s"]
+        ds.attrs["touchdown_element"] = info["touchdown_element"]
+    return ds
 
 
-def dataset(model: LinearModel, profile: Profile, times: np.ndarray, states: np.ndarray,
-            settings: dict[str, Any]) -> Any:
+def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.ndarray,
+            states: np.ndarray, settings: dict[str, Any]) -> Any:
     """Label the states of a run: DOFs, their quasi-static and dynamic parts, gaps, forces.
 
     quasi_static(t) = sum over elastic modes of phi_i phi_i^T b a(t) / omega_i^2 (the static
@@ -215,20 +262,41 @@ def dataset(model: LinearModel, profile: Profile, times: np.ndarray, states: np.
     dynamic = q - quasi_static - (rigid-mode part of q), phi mass-normalised.
     Element forces are the change from the static force on body A along the element,
     -(k delta + c delta'), delta = J q; gaps are gap0 + gap_gain J q.
+
+    For a nonlinear model the gap elements' forces are F_e(gap) - F_e(gap0) - c delta', the
+    accelerations come from the nonlinear internal force, and the quasi-static part is the
+    nonlinear static deflection under (a(t), v(t)), solved at the knots' sides and on a grid of
+    at most 400 instants and interpolated linearly in time between them (it is smooth
+    between knots). Rows after a touchdown are NaN; ``touchdown_time_s`` says when.
     """
     import xarray as xr
 
     from podsim import __version__
 
+    model = source.linear if isinstance(source, NonlinearModel) else source
     n = model.size
     q, v = states[:, :n], states[:, n:]
     a_in = profile.accel(times, side="right")
-    qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) - v @ model.C - q @ model.K).T).T
     quasi, rigid = _modal_split(model, q, a_in)
     rows = model.rows
     delta, delta_dot = q @ rows.T, v @ rows.T
     k = np.array([el.stiffness for el in model.elements])
     c = np.array([el.damping for el in model.elements])
+    forces = -(delta * k + delta_dot * c)
+    alive = ~np.isnan(q[:, 0])
+    if isinstance(source, NonlinearModel):
+        speed = source.speed + profile.speed(times)
+        internal = np.full_like(q, np.nan)
+        internal[alive] = source.internal_force(q[alive], v[alive], speed[alive])
+        qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) + internal).T).T
+        nl = np.zeros_like(forces)
+        nl[alive] = source.element_forces(q[alive], speed[alive])[0]
+        forces[:, source.gap_index] = nl[:, source.gap_index] \
+            - (delta_dot * c)[:, source.gap_index]
+        quasi = _nonlinear_quasi_static(source, profile, times)
+    else:
+        qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) - v @ model.C
+                                        - q @ model.K).T).T
     gaps = model.gap_elements()
     gap0 = np.array([model.elements[i].gap for i in gaps], dtype=float)
     gain = np.array([model.elements[i].gap_gain for i in gaps])
@@ -244,7 +312,7 @@ def dataset(model: LinearModel, profile: Profile, times: np.ndarray, states: np.
                         {"long_name": "displacement minus quasi-static and rigid-mode parts"}),
             "gap": (("time", "gap_element"), gap0 + gain * delta[:, gaps],
                     {"units": "m", "long_name": "gap to the guideway"}),
-            "force": (("time", "element"), -(delta * k + delta_dot * c),
+            "force": (("time", "element"), forces,
                       {"units": "N", "long_name": "element force minus its static force"}),
             "profile_accel": ("time", a_in, {"units": "m/s^2", "long_name": "a(t+)"}),
             "profile_speed": ("time", profile.speed(times),
@@ -273,9 +341,31 @@ def dataset(model: LinearModel, profile: Profile, times: np.ndarray, states: np.
             "settings": json.dumps(settings, sort_keys=True),
             "profile_settings": json.dumps(profile.describe(), sort_keys=True, default=str),
             "operating_point": json.dumps(op, sort_keys=True, default=str),
+            "nonlinear": int(isinstance(source, NonlinearModel)),
+            "touchdown_time_s": float("nan"),
+            "touchdown_element": "",
         },
     )
     return ds
+
+
+def _nonlinear_quasi_static(model: NonlinearModel, profile: Profile,
+                            times: np.ndarray) -> np.ndarray:
+    """The nonlinear static deflection at every output time: solved on a coarse grid (at most
+    400 instants, with both sides of every knot) and interpolated linearly in time."""
+    knots = profile.breakpoints()
+    knots = knots[(knots >= times[0]) & (knots <= times[-1])]
+    grid = np.union1d(np.linspace(times[0], times[-1], min(times.size, 400)), knots)
+    left = profile.accel(grid, side="left")
+    right = profile.accel(grid, side="right")
+    speed = model.speed + profile.speed(grid)
+    q = model.quasi_static(np.concatenate([left, right]), np.concatenate([speed, speed]))
+    q_left, q_right = q[:grid.size], q[grid.size:]
+    out = np.empty((times.size, model.linear.size))
+    k = np.clip(np.searchsorted(grid, times, side="right") - 1, 0, grid.size - 2)
+    w = ((times - grid[k]) / (grid[k + 1] - grid[k]))[:, None]
+    out[:] = (1 - w) * q_right[k] + w * q_left[k + 1]
+    return out
 
 
 def _modal_split(model: LinearModel, q: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, ...]:

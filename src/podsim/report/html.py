@@ -89,6 +89,8 @@ def render_html(summary: Mapping[str, Any], figures: Mapping[str, bytes], *,
         body = "".join(f"<h3>{_e(view)}</h3>" + _table(t) for view, t in modes.items())
         sections.append(("modes", "Modes", body))
     maneuvers = tables.maneuver_tables(summary)
+    checked = tables.nonlinear_table(summary)
+    maneuvers += [checked] if checked is not None else []
     settings = tables.settings_table(summary)
     if maneuvers or settings is not None:
         body = (_table(settings) if settings is not None else "") + "".join(

@@ -47,6 +47,8 @@ def render_markdown(summary: Mapping[str, Any], sizing_rows: Sequence[Any] | Non
     for view, t in tables.modes_tables(summary).items():
         lines += [f"## Modes: {view}", "", *_table(t), ""]
     maneuvers = tables.maneuver_tables(summary)
+    checked = tables.nonlinear_table(summary)
+    maneuvers += [checked] if checked is not None else []
     settings = tables.settings_table(summary)
     if maneuvers or settings is not None:
         lines += ["## Maneuvers", ""]

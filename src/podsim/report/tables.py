@@ -236,6 +236,27 @@ def maneuver_tables(summary: Mapping[str, Any]) -> list[Table]:
     return out
 
 
+def nonlinear_table(summary: Mapping[str, Any]) -> Table | None:
+    """Each maneuver's touchdown margin in the linear model against the nonlinear one (gap
+    force laws kept: ``maneuvers[i]["nonlinear_check"]``); None when the study has none."""
+    runs = [r for r in summary.get("maneuvers") or [] if r.get("nonlinear_check")]
+    if not runs:
+        return None
+    rows = []
+    for r in runs:
+        c = r["nonlinear_check"]
+        rows.append([str(r["name"]), fmt(r.get("min_cushion_gap_m"), ".4f", 1e3),
+                     fmt(c.get("min_cushion_gap_m"), ".4f", 1e3),
+                     fmt(c.get("touchdown")), fmt(c.get("touchdown_time_s"), ".3f"),
+                     str(c.get("touchdown_element") or "–")])
+    return Table(["maneuver", "linear: min cushion gap [mm]", "nonlinear: min cushion gap [mm]",
+                  "nonlinear: touchdown", "at [s]", "element"], rows,
+                 [False, True, True, False, True, False],
+                 "linear against nonlinear cushion law (the plenum cushion softens as its gap "
+                 "closes, so the linear model is optimistic; the nonlinear run stops at a 1 um "
+                 "gap)")
+
+
 def verification_tables(summary: Mapping[str, Any]) -> list[Table]:
     """The paper's Table 2 check per view (``summary["verification"]["views"]``, each as
     :meth:`podsim.verify.compare.Verification.to_dict`): per mode our frequency, MuJoCo's and
