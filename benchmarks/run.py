@@ -37,6 +37,7 @@ def main() -> None:
     from podsim.design import load
     from podsim.elements import elements
     from podsim.equilibrium import solve
+    from podsim.models.nonlinear import build_nonlinear
     from podsim.models.views import build
     from podsim.sizing import size
 
@@ -58,9 +59,13 @@ def main() -> None:
         # A study maneuver: 15 s at 1 ms on the 7-DOF model, exact (expm first-order hold).
         "simulate(7dof, constant, 15 s, exact)": lambda: simulate(model7, profile, t_end=15.0),
     }
-    if not args.quick:  # the ODE cross-check path is ~50x slower; full runs only
+    if not args.quick:  # the ODE paths are ~50x slower; full runs only
         cases["simulate(7dof, constant, 15 s, ode Radau)"] = lambda: simulate(
             model7, profile, t_end=15.0, solver="ode")
+        nonlinear = build_nonlinear(eq, "7dof")
+        scurve = maneuvers.scurve(0.5 * 9.80665, 10.0)
+        cases["simulate(nonlinear 7dof, scurve, 15 s, lsoda)"] = lambda: simulate(
+            nonlinear, scurve, t_end=15.0)
     results = {"baseline_s": base, "baseline": "20-cushion vectorised evaluate"}
     for name, func in cases.items():
         t = _time(func, 1 if "ode" in name else repeat)

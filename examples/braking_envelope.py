@@ -4,6 +4,10 @@ For each height of the magnet-module links (the drive and brake force acts there
 offset below the CG sets the pitch moment m a h) and each braking profile, prints the largest
 mean deceleration over 10 s that keeps every gap open. The model is linear, so one run per
 case gives the limit exactly (``touchdown_free_mean_accel_m_s2``). Public API only.
+
+These are limits of the linear model, and upper bounds: the plenum cushion softens as its gap
+closes, so with the force law kept (``podsim simulate --nonlinear``) the nose comes down
+sooner; see docs/maneuvers.md.
 """
 
 from __future__ import annotations
