@@ -68,16 +68,18 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
         modal = {view: modes(lm).to_dict() for view, lm in models.items()}
         runs: dict[str, Any] = {}
         entries = []
+        profiles = []
         for n, (direction, kind) in enumerate(runs_wanted, start=1):
             profile = maneuvers.standard(kind, MEAN_ACCEL, DURATION, direction == "braking")
             step(4, f": {profile.name} ({n}/{len(runs_wanted)})")
             ds, entry = run(models["7dof"], profile, t_end=T_END)
             runs[profile.name] = ds
+            profiles.append(profile)
             entries.append(entry)
         nonlinear = build_nonlinear(equilibrium, "7dof")
-        for n, entry in enumerate(entries, start=1):
+        for n, (profile, entry) in enumerate(zip(profiles, entries, strict=True), start=1):
             step(5, f": {entry['name']} ({n}/{len(entries)})")
-            entry["nonlinear_check"] = _nonlinear_check(nonlinear, entry)
+            entry["nonlinear_check"] = _nonlinear_check(nonlinear, profile, entry)
         step(6)
         claims = check(runs)
         step(7)
@@ -134,18 +136,15 @@ def _verification(equilibrium: Any) -> dict[str, Any]:
         return {"skipped": str(exc)}
 
 
-def _nonlinear_check(model: Any, entry: dict[str, Any]) -> dict[str, Any]:
+def _nonlinear_check(model: Any, profile: Any, entry: dict[str, Any]) -> dict[str, Any]:
     """The same maneuver on the nonlinear 7-DOF model (gap force laws kept, speed-dependent
     EDS; :mod:`podsim.models.nonlinear`): does it touch down, and what margin is left."""
-    from podsim.analysis import maneuvers
     from podsim.simulation import run
 
     if entry["profile"] == "cruise":
         return {"touchdown": False, "min_cushion_gap_m": entry["min_cushion_gap_m"],
                 "min_magnet_gap_m": entry["min_magnet_gap_m"], "touchdown_time_s": None,
                 "touchdown_element": None, "note": "cruise: at rest in both models"}
-    profile = maneuvers.standard(entry["profile"], MEAN_ACCEL, DURATION,
-                                 entry["direction"] == "braking")
     _, found = run(model, profile, t_end=T_END)
     keys = ("touchdown", "touchdown_time_s", "touchdown_element", "min_cushion_gap_m",
             "min_magnet_gap_m", "peak")

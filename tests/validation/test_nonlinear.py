@@ -7,12 +7,12 @@ import math
 
 import numpy as np
 import pytest
+from presets import equilibrium
 
 from podsim.analysis import maneuvers as mv
 from podsim.analysis.measures import measures
 from podsim.analysis.timeresponse import simulate
-from podsim.cli import load_explicit
-from podsim.equilibrium import Equilibrium, solve
+from podsim.equilibrium import Equilibrium
 from podsim.errors import DesignError
 from podsim.models.nonlinear import TOUCHDOWN_GAP, NonlinearModel, build_nonlinear
 from podsim.models.views import build
@@ -22,7 +22,7 @@ G = 9.80665
 
 @pytest.fixture(scope="module", params=["industrial-pod", "asymmetric-pod"])
 def eq(request: pytest.FixtureRequest) -> Equilibrium:
-    return solve(load_explicit(request.param)[0])
+    return equilibrium(request.param)
 
 
 def jacobian(model: NonlinearModel, n: int, h: float = 1e-8) -> np.ndarray:
@@ -138,8 +138,7 @@ def test_the_linear_model_is_optimistic_about_the_default_design() -> None:
     """The linear 7-DOF model keeps a 0.26 mm cushion margin through the accelerating S-curve;
     with the plenum law's softening the margin all but vanishes (measured 7 um), and the
     braking S-curve touches down about 1.4 s in. A finding, asserted as found."""
-    eq = solve(load_explicit("industrial-pod")[0])
-    model = build_nonlinear(eq, "7dof")
+    model = build_nonlinear(equilibrium("industrial-pod"), "7dof")
     lin_gap = float(simulate(model.linear, mv.scurve(0.5 * G, 10.0))["gap"].min())
     nl = simulate(model, mv.scurve(0.5 * G, 10.0), t_end=15.0)
     assert lin_gap > 2e-4

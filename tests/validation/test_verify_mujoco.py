@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from presets import CASES, equilibrium
 
 from podsim.analysis.modal import modes
-from podsim.cli import load_explicit
 from podsim.constants import G0
-from podsim.equilibrium import Equilibrium, solve
+from podsim.equilibrium import Equilibrium
 from podsim.models.views import build
 from podsim.verify.pod import describe
 
@@ -31,15 +31,6 @@ from podsim.verify.compare import (
     pair_modes,
     response_agreement,
 )
-
-CASES = [(d, v) for d in ("industrial-pod", "asymmetric-pod") for v in ("3dof", "7dof")]
-_EQ: dict[str, Equilibrium] = {}
-
-
-def equilibrium(name: str) -> Equilibrium:
-    if name not in _EQ:
-        _EQ[name] = solve(load_explicit(name)[0])
-    return _EQ[name]
 
 
 @pytest.fixture(scope="module", params=CASES, ids=[f"{d}-{v}" for d, v in CASES])

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from presets import CASES, equilibrium
 
 from podsim.analysis.modal import modes
-from podsim.cli import load_explicit
-from podsim.equilibrium import Equilibrium, solve
+from podsim.equilibrium import Equilibrium
 from podsim.models.views import build
 from podsim.verify.pod import describe
 
@@ -21,15 +21,6 @@ sympy = pytest.importorskip("sympy", reason="sympy is the 'verify' extra (podsim
 
 from podsim.verify import symbolic  # noqa: E402  (needs sympy)
 from podsim.verify.compare import FREQ_TOL_SYMBOLIC, MAC_MIN, pair_modes, undamped_modes  # noqa: E402
-
-CASES = [(d, v) for d in ("industrial-pod", "asymmetric-pod") for v in ("3dof", "7dof")]
-_EQ: dict[str, Equilibrium] = {}
-
-
-def equilibrium(name: str) -> Equilibrium:
-    if name not in _EQ:
-        _EQ[name] = solve(load_explicit(name)[0])
-    return _EQ[name]
 
 
 def zero(matrix: object) -> bool:

@@ -27,6 +27,8 @@ from typing import Any
 
 import numpy as np
 
+from podsim.models.nonlinear import TOUCHDOWN_GAP
+
 #: Settling band, as a share of the signal's own dynamic peak (issue 4).
 FRACTION = 0.05
 #: Below this share of the largest dynamic peak of the same unit a signal counts as still.
@@ -79,8 +81,6 @@ def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR) -> dict[
         value = float(gap[:, cols].min()) if cols else None
         hit = str(ds.attrs.get("touchdown_element", ""))
         if np.isfinite(stopped) and hit in names and names.index(hit) in cols:
-            from podsim.models.nonlinear import TOUCHDOWN_GAP
-
             value = min(value if value is not None else TOUCHDOWN_GAP, TOUCHDOWN_GAP)
         mins[label] = value
     result: dict[str, Any] = {

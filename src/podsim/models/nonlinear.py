@@ -49,7 +49,7 @@ from podsim.equilibrium import solve as solve_equilibrium
 from podsim.errors import DesignError, Problem, SolverError
 from podsim.forces import inductrack
 from podsim.models.linear import LinearModel
-from podsim.models.views import build
+from podsim.models.views import _front_rear, _shares, build
 
 #: A gap at or below this is a touchdown [m]: the time solver stops there.
 TOUCHDOWN_GAP = 1e-6
@@ -261,9 +261,10 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         el, row = lin.elements[i], lin.rows[i]
         k_rest -= el.stiffness * np.outer(row, row)
     labels = lin.labels
+    front = _front_rear(eq)[0] if "front_surge" in labels else None
     drag_rows = []
     for _, m, _ in arrays:
-        label = f"{_module_label(eq, m.module)}_surge"
+        label = "front_surge" if m.module == front else "rear_surge"
         drag_rows.append((labels.index(label) if drag and label in labels else None, m))
     share = _drive_take_up(eq, lin, [m for _, m in drag_rows])
     speed = float(parts.speed)
@@ -296,13 +297,6 @@ def _drive_take_up(eq: Equilibrium, lin: LinearModel, arrays: list[MagnetElement
     drive = eq.design.drive
     if lin.rigid_modes == 0 or drive is None or drive.mode == "coupled":
         return [0.0] * len(arrays)
-    front = sorted(eq.design.modules, key=lambda m: m.x, reverse=True)[0].name
+    shares = _shares(eq)
     counts = {m.module: sum(1 for a in arrays if a.module == m.module) for m in arrays}
-    return [(drive.front_share if m.module == front else 1.0 - drive.front_share)
-            / counts[m.module] for m in arrays]
-
-
-def _module_label(eq: Equilibrium, module: str) -> str:
-    """'front' or 'rear': the 7-DOF label prefix of a module (the larger x is the front)."""
-    mods = sorted(eq.design.modules, key=lambda m: m.x, reverse=True)
-    return "front" if module == mods[0].name else "rear"
+    return [shares[m.module] / counts[m.module] for m in arrays]
