@@ -34,8 +34,8 @@ def main() -> None:
     from podsim.analysis import maneuvers
     from podsim.analysis.modal import modes
     from podsim.analysis.timeresponse import simulate
+    from podsim.assembly.elements import elements
     from podsim.design import load
-    from podsim.elements import elements
     from podsim.equilibrium import solve
     from podsim.models.nonlinear import build_nonlinear
     from podsim.models.views import build

@@ -13,7 +13,7 @@ sooner; see docs/maneuvers.md.
 from __future__ import annotations
 
 import podsim
-from podsim.simulation import entry
+from podsim.analysis.simulation import entry
 
 G = 9.80665
 

@@ -7,7 +7,7 @@ the smallest cushion gap at each step, using only the public API.
 from __future__ import annotations
 
 import podsim
-from podsim.errors import SolverError
+from podsim.core.errors import SolverError
 
 
 def main() -> None:

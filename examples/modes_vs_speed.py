@@ -9,7 +9,7 @@ their links (about 20 % of critical), which dwarfs the EDS term. Uses only the p
 from __future__ import annotations
 
 import podsim
-from podsim.errors import DesignError, SolverError
+from podsim.core.errors import DesignError, SolverError
 
 
 def main() -> None:

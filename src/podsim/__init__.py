@@ -1,51 +1,64 @@
 """podsim: levitation and vibration dynamics of hybrid-levitation hyperloop pods.
 
-The public API, imported on first use (``import podsim`` itself stays cheap):
+The public API, imported on first use (``import podsim`` itself stays cheap). Every function
+accepts what a user naturally has: a preset name, a TOML file, an intent or an explicit design
+(and, where a model is wanted, an equilibrium or a model).
 
-- :func:`load` a preset or TOML file, :func:`size` an intent into a design,
-- :func:`sizing_report` of a design, :func:`solve_equilibrium` (static trim, linearised elements),
-- :func:`linear_model` (a "3dof", "4dof" or "7dof" view with M, C, K, b and labels) and its
-  :func:`modes`,
-- maneuver profiles (:data:`maneuvers`: ``constant``, ``linear``, ``scurve``, ``table``, ...),
-  :func:`simulate` (the labelled time response, an ``xarray.Dataset``) and its
-  :func:`measures`.
+- designs: :func:`load`, :func:`save`, :func:`validate`, :func:`size`, :func:`explicit`,
+  :func:`sizing_report`;
+- statics: :func:`solve_equilibrium`;
+- models: :func:`linear_model` (``"3dof"``, ``"4dof"``, ``"7dof"``), :func:`nonlinear_model`,
+  :func:`modes`;
+- maneuvers: the :mod:`podsim.maneuvers` module (``constant``, ``linear``, ``scurve``,
+  ``table``, ...), :func:`simulate` (a labelled ``xarray.Dataset``), :func:`measures`;
+- checks and the main job: :func:`run_verification` (MuJoCo and sympy), :func:`run_study`.
+
+(The names differ from the subpackages ``podsim.equilibrium``, ``podsim.verify`` and
+``podsim.study`` on purpose: an imported submodule would shadow a function of the same name.)
+
+Errors: :class:`DesignError` (a design's content), :class:`ArgumentError` (a function's or a
+command's argument), :class:`SolverError` (a solve that failed).
 """
 
 from __future__ import annotations
 
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
-try:
-    __version__ = version("podsim")
-except PackageNotFoundError:  # running from a source tree without installation
-    __version__ = "0.0.0+unknown"
+from podsim.core.provenance import podsim_version
+
+__version__ = podsim_version()
 
 _API: dict[str, tuple[str, str | None]] = {
-    "load": ("podsim.design.io", "load"),
+    "load": ("podsim.api", "load"),
     "save": ("podsim.design.io", "save"),
-    "size": ("podsim.sizing", "size"),
+    "validate": ("podsim.api", "validate"),
+    "size": ("podsim.api", "size"),
+    "explicit": ("podsim.api", "explicit"),
     "sizing_report": ("podsim.sizing", "report"),
-    "solve_equilibrium": ("podsim.equilibrium", "solve"),
-    "linear_model": ("podsim.models.views", "build"),
-    "modes": ("podsim.analysis.modal", "modes"),
-    "simulate": ("podsim.analysis.timeresponse", "simulate"),
+    "solve_equilibrium": ("podsim.api", "solve_equilibrium"),
+    "linear_model": ("podsim.api", "linear_model"),
+    "nonlinear_model": ("podsim.api", "nonlinear_model"),
+    "modes": ("podsim.api", "modes"),
+    "simulate": ("podsim.api", "simulate"),
     "measures": ("podsim.analysis.measures", "measures"),
-    "maneuvers": ("podsim.analysis.maneuvers", None),
+    "run_verification": ("podsim.api", "run_verification"),
+    "run_study": ("podsim.study", "run_study"),
     "LinearModel": ("podsim.models.linear", "LinearModel"),
     "Design": ("podsim.design.schema", "Design"),
     "Intent": ("podsim.design.intent", "Intent"),
-    "DesignError": ("podsim.errors", "DesignError"),
+    "DesignError": ("podsim.core.errors", "DesignError"),
+    "ArgumentError": ("podsim.core.errors", "ArgumentError"),
+    "SolverError": ("podsim.core.errors", "SolverError"),
 }
 
-__all__ = ["__version__", *_API]
+__all__ = ["__version__", "maneuvers", *_API]
 
 
 def __getattr__(name: str) -> Any:
+    if name == "maneuvers":  # a real module: podsim/maneuvers.py
+        return import_module("podsim.maneuvers")
     if name in _API:
         module, attr = _API[name]
-        if attr is None:  # a module of the API
-            return import_module(module)
-        return getattr(import_module(module), attr)
+        return getattr(import_module(module), str(attr))
     raise AttributeError(f"module 'podsim' has no attribute {name!r}")

@@ -20,19 +20,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
-from podsim import __version__
-from podsim.constants import G0
+from podsim.assembly.elements import Elements, elements
+from podsim.assembly.feasibility import levitation_problems
+from podsim.assembly.statics import array_static, cushion_states, cushion_warnings
+from podsim.core.constants import G0
+from podsim.core.errors import DesignError, SolverError
+from podsim.core.provenance import podsim_version
 from podsim.design.io import design_hash
 from podsim.design.schema import Design
-from podsim.elements import Elements, MagnetElement, elements
-from podsim.errors import SolverError
-from podsim.forces import inductrack
-from podsim.forces.cushion import CushionState
-from podsim.forces.inductrack import EDSState
-
-_MIN_GAP = 1e-7  # [m] a gap below this is a touchdown
 
 
 @dataclass(frozen=True)
@@ -109,7 +105,7 @@ class Equilibrium:
             mod = by_module.setdefault(mel.module, {"array_length_m": mel.length, "mass_kg": 0.0})
             mod["mass_kg"] += mel.mass
         return {
-            "podsim_version": __version__,
+            "podsim_version": podsim_version(),
             "design": {"name": self.design.name, "sha256": design_hash(self.design)},
             "mass_kg": mp.mass,
             "weight_N": self.weight,
@@ -143,85 +139,12 @@ class Equilibrium:
         }
 
 
-def array_static(el: MagnetElement, dz: float, speed: float) -> tuple[float, EDSState]:
-    """Link deflection e [m] (+ = array pushed up towards the body) and the array's EDS state.
-
-    Solves F(gap0 + dz + e) - m g0 - k_l e = 0, whose left side falls monotonically in e.
-    """
-    def lift(gap: float) -> float:
-        return float(inductrack.lift(el.array, el.circuit, el.length, gap, speed))
-
-    def g(e: float) -> float:
-        return lift(el.ref_gap + dz + e) - el.mass * G0 - el.link_stiffness * e
-
-    lo = _MIN_GAP - (el.ref_gap + dz)
-    if g(lo) <= 0:
-        raise SolverError(f"magnet array '{el.name}' touches the track (dz = {dz:.4g} m)")
-    hi = (lift(el.ref_gap + dz + lo) - el.mass * G0) / el.link_stiffness + 1e-9
-    e = float(brentq(g, lo, hi, xtol=1e-15, rtol=1e-14, maxiter=200))
-    gap = el.ref_gap + dz + e
-    return e, inductrack.evaluate(el.array, el.circuit, el.length, gap, speed)
-
-
-def _cushion_gaps(parts: Elements, q: np.ndarray) -> np.ndarray:
-    gaps = np.array([c.ref_gap + parts.row(c.x, c.y) @ q for c in parts.cushions])
-    if np.any(gaps <= _MIN_GAP):
-        i = int(np.argmin(gaps))
-        raise SolverError(f"cushion '{parts.cushions[i].name}' touches the guideway")
-    return gaps
-
-
-def _by_pad(parts: Elements) -> dict[str, list[int]]:
-    groups: dict[str, list[int]] = {}
-    for i, c in enumerate(parts.cushions):
-        groups.setdefault(c.pad, []).append(i)
-    return groups
-
-
-def _cushion_states(parts: Elements, q: np.ndarray) -> list[tuple[float, CushionState]]:
-    """Gap and state of every cushion, each pad type evaluated in one vectorised call."""
-    gaps = _cushion_gaps(parts, q)
-    out: list[tuple[float, CushionState] | None] = [None] * len(gaps)
-    for idx in _by_pad(parts).values():
-        c0 = parts.cushions[idx[0]]
-        state = c0.model.evaluate(c0.supply_pressure, gaps[idx], parts.ambient)
-        for j, i in enumerate(idx):
-            out[i] = (float(gaps[i]), _pick(state, j))
-    return [o for o in out if o is not None]
-
-
-def cushion_warnings(parts: Elements, q: np.ndarray) -> list[str]:
-    """Validity warnings of the cushion models at displacement q, one line per rule and pad."""
-    gaps = _cushion_gaps(parts, q)
-    warnings = []
-    for pad, idx in _by_pad(parts).items():
-        c0 = parts.cushions[idx[0]]
-        state = c0.model.evaluate(c0.supply_pressure, gaps[idx], parts.ambient)
-        warnings += [f"pad '{pad}': {w}" for w in state.validity()]
-    return warnings
-
-
-def _pick(state: CushionState, j: int) -> CushionState:
-    """Element ``j`` of a vectorised state (every array field sliced, dicts entry-wise)."""
-
-    def at(a: Any) -> Any:
-        if isinstance(a, dict):
-            return {k: at(v) for k, v in a.items()}
-        if isinstance(a, np.ndarray | float | int | np.generic):
-            arr = np.asarray(a).reshape(-1)
-            return arr[j] if arr.size > 1 else arr[0]
-        return a
-
-    values = {f.name: at(getattr(state, f.name)) for f in dataclasses.fields(state)}
-    return dataclasses.replace(state, **values)
-
-
 def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[Any]]:
     rows: list[np.ndarray] = []
     forces: list[float] = []
     stiff: list[float] = []
     states: list[Any] = []
-    for c, (gap, st) in zip(parts.cushions, _cushion_states(parts, q), strict=True):
+    for c, (gap, st) in zip(parts.cushions, cushion_states(parts, q), strict=True):
         rows.append(parts.row(c.x, c.y))
         forces.append(float(st.lift))
         stiff.append(float(st.stiffness))
@@ -247,7 +170,14 @@ def solve(design: Design, tol: float = 1e-12, max_iter: int = 60) -> Equilibrium
     parts = elements(design)
     try:
         return _newton(design, parts, tol, max_iter)
-    except FloatingPointError as exc:
+    except (SolverError, FloatingPointError) as exc:
+        # Explain a failure by the design when it cannot levitate at all (the check costs a
+        # few force-law evaluations, so it runs only here, not on every load).
+        problems = levitation_problems(design)
+        if problems:
+            raise DesignError(problems, f"'{design.name}'") from None
+        if isinstance(exc, SolverError):
+            raise
         raise SolverError(f"equilibrium: floating-point failure in a force law ({exc})") from None
 
 

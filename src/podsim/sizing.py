@@ -21,9 +21,11 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
-from podsim import __version__
-from podsim.constants import G0
-from podsim.design.build import ambient, circuit, halbach, pad_model
+from podsim.assembly.build import ambient, circuit, halbach, pad_model
+from podsim.assembly.feasibility import intent_levitation_problems, levitation_problems
+from podsim.core.constants import G0
+from podsim.core.errors import DesignError, Problem
+from podsim.core.provenance import podsim_version
 from podsim.design.checks import check
 from podsim.design.intent import Intent
 from podsim.design.io import design_hash
@@ -38,7 +40,6 @@ from podsim.design.schema import (
     ThinFilmPad,
     Vec3,
 )
-from podsim.errors import DesignError, Problem
 from podsim.forces import inductrack
 
 #: Hyperloop Alpha's air budget and bearing pressure (Musk 2013, passenger-plus-vehicle capsule).
@@ -54,6 +55,9 @@ _PAD_TYPES: dict[str, type[PlenumPad | ThinFilmPad | MapPad]] = {
 
 def size(intent: Intent) -> Design:
     """Turn a design intent into an explicit design (see the module docstring for the steps)."""
+    problems = intent_levitation_problems(intent)
+    if problems:
+        raise DesignError(problems, f"intent '{intent.name}'")
     v, mag, lay = intent.vehicle, intent.magnets, intent.cushions
     weight = v.mass * G0
     speed = intent.operating.speed
@@ -127,7 +131,7 @@ def size(intent: Intent) -> Design:
         "body.cg": "Sized: places the whole-pod CG where the intent puts it.",
     }
     description = (intent.description + "\n" if intent.description else "") + (
-        f"Sized by podsim {__version__} from intent '{intent.name}' (sha256 "
+        f"Sized by podsim {podsim_version()} from intent '{intent.name}' (sha256 "
         f"{design_hash(intent)}); the intent's notes give each input's source.")
     design = Design(
         kind="design",
@@ -146,7 +150,7 @@ def size(intent: Intent) -> Design:
         magnets=magnets,
         drive=intent.drive,
     )
-    problems = check(design)
+    problems = check(design) or levitation_problems(design)
     if problems:  # e.g. sized arrays longer than the room the intent leaves them
         raise DesignError(problems, f"sized from intent '{intent.name}'")
     return design
@@ -220,11 +224,11 @@ class SizingReport:
     warnings: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
-        from podsim import __version__
+        from podsim.core.provenance import podsim_version
         from podsim.design.io import design_hash
 
         return {
-            "podsim_version": __version__,
+            "podsim_version": podsim_version(),
             "design": {"name": self.design.name, "sha256": design_hash(self.design)},
             **{r.key: r.value for r in self.rows},
             "warnings": list(self.warnings),
@@ -233,13 +237,13 @@ class SizingReport:
 
 def report(design: Design, intent: Intent | None = None) -> SizingReport:
     """Sizing numbers of an explicit design (MODEL.md §5 list), from the force laws."""
-    from podsim.elements import elements
-    from podsim.equilibrium import _cushion_states, array_static, cushion_warnings
+    from podsim.assembly.elements import elements
+    from podsim.assembly.statics import array_static, cushion_states, cushion_warnings
 
     parts = elements(design)
     weight = parts.mass.mass * G0
     q0 = np.zeros(3)
-    cstates = _cushion_states(parts, q0)
+    cstates = cushion_states(parts, q0)
     lift_c = sum(float(st.lift) for _, st in cstates)
     flow = sum(float(st.mass_flow) for _, st in cstates)
     stiff_c = sum(float(st.stiffness) for _, st in cstates)

@@ -15,16 +15,17 @@ from typing import Any
 
 from rich.console import Console
 
-from podsim import __version__
-from podsim.jsonsafe import dumps as dumps_json
-from podsim.outputs import check_folder, write_folder
+from podsim.analysis.maneuvers import DEFAULT
+from podsim.core.files import check_folder, write_folder
+from podsim.core.jsonsafe import dumps as dumps_json
+from podsim.core.provenance import podsim_version
 
 #: The study's maneuvers (MODEL.md §9 and issue 4): each direction x these profiles.
 PROFILES = ("cruise", "constant", "linear", "scurve")
 DIRECTIONS = ("accelerating", "braking")
-MEAN_ACCEL = 0.5 * 9.80665  # [m/s^2] Hyperloop Alpha's passenger limit (MODEL.md §9)
-DURATION = 10.0  # [s]
-T_END = 15.0  # [s]
+MEAN_ACCEL = DEFAULT.mean_accel  # [m/s^2] MODEL.md §9
+DURATION = DEFAULT.duration  # [s]
+T_END = DEFAULT.t_end  # [s]
 
 
 def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
@@ -32,7 +33,8 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     from podsim.analysis.claims import check
     from podsim.analysis.export import combine, to_netcdf
     from podsim.analysis.modal import modes
-    from podsim.cli import load_explicit
+    from podsim.analysis.simulation import run, warnings
+    from podsim.api import explicit as load_explicit
     from podsim.design import design_hash, dumps
     from podsim.equilibrium import solve
     from podsim.models.nonlinear import build_nonlinear
@@ -41,7 +43,6 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     from podsim.report.html import render_html
     from podsim.report.markdown import render_markdown
     from podsim.report.tables import stiffness_rows
-    from podsim.simulation import run, warnings
     from podsim.sizing import report
 
     check_folder(out_dir)
@@ -85,7 +86,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
         step(7)
         verification = _verification(equilibrium)
         summary = {
-            "podsim_version": __version__,
+            "podsim_version": podsim_version(),
             "design": {"name": explicit.name, "sha256": design_hash(explicit),
                        "source": design},
             "sizing": sizing,
@@ -125,7 +126,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
 def _verification(equilibrium: Any) -> dict[str, Any]:
     """The paper's Table 2 check (issue 5) for the 3-DOF and 7-DOF views, or why it was not
     run (MuJoCo or sympy missing: the ``verify`` extra)."""
-    from podsim.errors import MissingDependency
+    from podsim.core.errors import MissingDependency
 
     try:
         from podsim.verify.compare import verify
@@ -139,7 +140,7 @@ def _verification(equilibrium: Any) -> dict[str, Any]:
 def _nonlinear_check(model: Any, profile: Any, entry: dict[str, Any]) -> dict[str, Any]:
     """The same maneuver on the nonlinear 7-DOF model (gap force laws kept, speed-dependent
     EDS; :mod:`podsim.models.nonlinear`): does it touch down, and what margin is left."""
-    from podsim.simulation import run
+    from podsim.analysis.simulation import run
 
     if entry["profile"] == "cruise":
         return {"touchdown": False, "min_cushion_gap_m": entry["min_cushion_gap_m"],

@@ -13,13 +13,13 @@ from pathlib import Path
 
 import pytest
 
-from podsim.cfd.axisym import ThinFilmCase
-from podsim.cfd.box3d import SquareFilmCase
-from podsim.cfd.foam import have_openfoam
-from podsim.cfd.reynolds import FilmGrid, solve_film
-from podsim.cfd.runner import CaseResult, Criteria, run_case
-from podsim.cfd.shapes import make_shape
-from podsim.cfd.shapestudy import richardson
+from podsim.cfd.cases.axisym import ThinFilmCase
+from podsim.cfd.cases.box3d import SquareFilmCase
+from podsim.cfd.openfoam.foam import have_openfoam
+from podsim.cfd.openfoam.runner import CaseResult, Criteria, run_case
+from podsim.cfd.studies.shapestudy import richardson
+from podsim.film.reynolds import FilmGrid, solve_film
+from podsim.film.shapes import make_shape
 from podsim.forces.gas import Ambient
 from podsim.forces.thinfilm import ThinFilmPad
 

@@ -12,13 +12,14 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from podsim.cfd.axisym import ThinFilmCase
-from podsim.cfd.cli import app
-from podsim.cfd.foam import have_openfoam
-from podsim.cfd.liftmap import build_map, shipped_map
-from podsim.cfd.plenum_case import PlenumCase
-from podsim.cfd.runner import run_cases
+from podsim.cfd.cases.axisym import ThinFilmCase
+from podsim.cfd.cases.plenum_case import PlenumCase
+from podsim.cfd.openfoam.foam import have_openfoam
+from podsim.cfd.openfoam.runner import run_cases
+from podsim.cfd.studies.liftmap import build_map
+from podsim.cli.cfd import app
 from podsim.forces.gas import Ambient
+from podsim.forces.tables import shipped_map
 
 pytestmark = [
     pytest.mark.slow,

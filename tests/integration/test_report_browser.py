@@ -16,12 +16,12 @@ import re
 from pathlib import Path
 from typing import Any
 
+import browser
 import numpy as np
 import pytest
 from matplotlib.image import imread
 
 from podsim.design import Design, Intent
-from podsim.report import browser
 from podsim.report.html import png_size, render_html
 
 _IMG = re.compile(r'<img\b[^>]*\bsrc="data:image/png;base64,([A-Za-z0-9+/=]+)"')
@@ -49,12 +49,12 @@ def page(design: Design, intent: Intent, artifacts: Path) -> tuple[Path, dict[st
     from podsim.analysis import maneuvers
     from podsim.analysis.claims import check
     from podsim.analysis.modal import modes
+    from podsim.analysis.simulation import run
     from podsim.design import design_hash
     from podsim.equilibrium import solve
     from podsim.models.views import build
     from podsim.report import figures as F
     from podsim.report.tables import stiffness_rows
-    from podsim.simulation import run
     from podsim.sizing import report
 
     rep = report(design, intent)

@@ -122,9 +122,8 @@ def test_markdown_report_links_every_figure(study: Path) -> None:
 
 
 def test_html_report_in_headless_chromium(study: Path) -> None:
+    import browser
     from matplotlib.image import imread
-
-    from podsim.report import browser
 
     if browser.find_chromium() is None:
         pytest.skip("no Chromium binary; `make system-deps` installs Debian's chromium as root")

@@ -10,7 +10,7 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from podsim.verify.cli import verify_command
+from podsim.cli.verify import verify_command
 
 pytest.importorskip("mujoco", reason="MuJoCo is the 'verify' extra (podsim[verify])")
 pytest.importorskip("sympy", reason="sympy is the 'verify' extra (podsim[verify])")

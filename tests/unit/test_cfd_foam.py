@@ -13,9 +13,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from podsim.cfd import foam
-from podsim.cfd.blocks import BlockGrid, revolution_factor
-from podsim.cfd.runner import CaseResult, CaseSpec, Criteria, Outputs, judge, run_cases
+from podsim.cfd.cases.blocks import BlockGrid, revolution_factor
+from podsim.cfd.openfoam import foam
+from podsim.cfd.openfoam.runner import CaseResult, CaseSpec, Criteria, Outputs, judge, run_cases
 
 LOG = """\
 Time = 1

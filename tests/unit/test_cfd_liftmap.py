@@ -9,20 +9,15 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from podsim.cfd.axisym import ThinFilmCase
-from podsim.cfd.cli import app
-from podsim.cfd.liftmap import (
-    SHIPPED,
-    build_map,
-    shipped_document,
-    shipped_map,
-    stiffness_check,
-)
-from podsim.cfd.runner import CaseResult
+from podsim.assembly.build import pad_model
+from podsim.cfd.cases.axisym import ThinFilmCase
+from podsim.cfd.openfoam.runner import CaseResult
+from podsim.cfd.studies.liftmap import build_map, stiffness_check
+from podsim.cli.cfd import app
+from podsim.core.errors import DesignError
 from podsim.design import Design
-from podsim.design.build import pad_model
-from podsim.errors import DesignError
 from podsim.forces.cushion_map import CushionMap
+from podsim.forces.tables import SHIPPED, shipped_document, shipped_map
 
 
 @pytest.fixture(params=sorted(SHIPPED))

@@ -15,10 +15,10 @@ from pathlib import Path
 
 import pytest
 
-from podsim.cfd.axisym import ThinFilmCase
-from podsim.cfd.plenum_case import PlenumCase
-from podsim.cfd.plenum_grid import POINTS, grid_summary, specs, three_grid
-from podsim.cfd.shapestudy import richardson
+from podsim.cfd.cases.axisym import ThinFilmCase
+from podsim.cfd.cases.plenum_case import PlenumCase
+from podsim.cfd.studies.plenum_grid import POINTS, grid_summary, specs, three_grid
+from podsim.cfd.studies.shapestudy import richardson
 
 
 def _doc() -> dict:

@@ -1,4 +1,4 @@
-"""Shape geometry, input errors and the shape-study plumbing (podsim.cfd.shapes, issue 6)."""
+"""Shape geometry, input errors and the shape-study plumbing (podsim.film.shapes, issue 6)."""
 
 from __future__ import annotations
 
@@ -7,11 +7,11 @@ import math
 import numpy as np
 import pytest
 
-from podsim.cfd.reynolds import FilmGrid, Orifice, solve_fed, solve_film
-from podsim.cfd.shapes import make_shape, shape_names
-from podsim.cfd.shapes_cli import shapes
-from podsim.cfd.shapestudy import StudyPoint, plenum_lift, richardson, run_study
-from podsim.errors import DesignError
+from podsim.cfd.studies.shapestudy import StudyPoint, plenum_lift, richardson, run_study
+from podsim.cli.cfd_shapes import shapes
+from podsim.core.errors import DesignError
+from podsim.film.reynolds import FilmGrid, Orifice, solve_fed, solve_film
+from podsim.film.shapes import make_shape, shape_names
 from podsim.forces.gas import Ambient
 
 AREA = math.pi * 0.4**2

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from numpy.typing import ArrayLike
 
-from podsim.constants import R_AIR
+from podsim.core.constants import R_AIR
 from podsim.forces.cushion import CushionState, PlenumCushion
 from podsim.forces.gas import Ambient, orifice_mass_flow
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from podsim.constants import R_AIR
+from podsim.core.constants import R_AIR
 from podsim.forces.cushion import GAP_RANGE, RestrictorKind, ThinFilmPad
 from podsim.forces.gas import Ambient, orifice_mass_flow
 

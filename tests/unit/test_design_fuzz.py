@@ -8,8 +8,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from podsim.core.errors import DesignError
 from podsim.design import Design, Intent, from_dict, to_dict
-from podsim.errors import DesignError
 
 scalars = st.one_of(
     st.none(), st.booleans(), st.integers(-10**6, 10**6),

@@ -8,8 +8,11 @@ from typing import Any
 
 import pytest
 
+from podsim.api import validate
+from podsim.core.errors import DesignError
 from podsim.design import Design, Intent, design_hash, dumps, from_dict, load, loads, save, to_dict
-from podsim.errors import DesignError
+from podsim.equilibrium import solve
+from podsim.sizing import size
 
 
 def _fields(exc: pytest.ExceptionInfo[DesignError]) -> list[str]:
@@ -97,8 +100,6 @@ _DELETE = object()
         (["cushions", "pad", "body_radius"], "0 m", "cushions.pad.body_radius", "greater than 0"),
         (["cushions", "pitch"], "0.5 m", "cushions.pitch", "overlap"),
         (["cushions", "pitch"], "3 m", "cushions.pitch", "exceeds the body length"),
-        (["cushions", "max_supply_pressure"], "150 Pa", "cushions.max_supply_pressure",
-         "cannot carry"),
         (["cushions", "pad", "type"], "square", "cushions.pad", "tag"),
         (["kind"], "pod", "kind", "must be 'design' or 'intent'"),
     ],
@@ -128,12 +129,25 @@ def test_cushion_outside_outline_and_overlap_in_design(design: Design) -> None:
     assert "cushions[1]" in _fields(exc)
 
 
+def test_intent_whose_cushions_cannot_carry_their_share(intent: Intent) -> None:
+    """A physics rule: loading accepts the file, validation and sizing both refuse it."""
+    obj = from_dict(_broken(intent, ["cushions", "max_supply_pressure"], "150 Pa"))
+    assert isinstance(obj, Intent)
+    for judge in (validate, size):
+        with pytest.raises(DesignError, match="cannot carry") as exc:
+            judge(obj)
+        assert "cushions.max_supply_pressure" in _fields(exc)
+
+
 def test_design_that_cannot_levitate_at_any_gap(design: Design) -> None:
     data = to_dict(design)
     data["body"]["mass"] = 1e7
+    heavy = from_dict(data)  # a consistent file: loading does not run the force laws
     with pytest.raises(DesignError, match="cannot levitate at any gap") as exc:
-        from_dict(data)
+        validate(heavy)
     assert "pads" in _fields(exc)
+    with pytest.raises(DesignError, match="cannot levitate at any gap"):
+        solve(heavy)  # the equilibrium explains its failure by the same rule
 
 
 def test_arrays_far_from_their_track_do_not_hide_a_touchdown(design: Design) -> None:
@@ -142,7 +156,7 @@ def test_arrays_far_from_their_track_do_not_hide_a_touchdown(design: Design) -> 
     data = to_dict(design)
     data["pads"]["main"]["supply_pressure"] = 200.0
     with pytest.raises(DesignError, match="cannot levitate at any gap"):
-        from_dict(data)
+        validate(from_dict(data))
 
 
 def test_dangling_references(design: Design) -> None:
@@ -229,9 +243,11 @@ def test_map_with_unusable_points(design: Design) -> None:
     data = to_dict(design)
     data["pads"]["main"] = {"type": "map", "radius": 0.6, "supply_pressure": 9000.0, "degree": 2,
                             "damping": 1000.0, "points": [[9000.0, 1e-3, 1e4]] * 6}
-    with pytest.raises(DesignError) as exc:
-        from_dict(data)
-    assert "pads.main.points" in _fields(exc)
+    obj = from_dict(data)  # a consistent file; its table cannot be fitted
+    for judge in (validate, solve):
+        with pytest.raises(DesignError) as exc:
+            judge(obj)
+        assert "pads.main.points" in _fields(exc)
 
 
 def test_overlapping_arrays(intent: Intent) -> None:

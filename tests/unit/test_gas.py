@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from podsim.constants import GAMMA_AIR, R_AIR
+from podsim.core.constants import GAMMA_AIR, R_AIR
 from podsim.forces.gas import (
     Ambient,
     critical_flow_function,

@@ -9,7 +9,7 @@ from decimal import Decimal
 import numpy as np
 import pytest
 
-from podsim.constants import MU0
+from podsim.core.constants import MU0
 from podsim.forces.inductrack import (
     Circuit,
     EnvelopeCircuit,

@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import quad
 
 from podsim.analysis import maneuvers as mv
-from podsim.errors import DesignError
+from podsim.core.errors import DesignError
 
 G = 9.80665
 A = 0.5 * G

@@ -19,7 +19,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Rectangle
 
 from podsim.analysis.modal import ModalResult, modes
-from podsim.constants import G0
+from podsim.core.constants import G0
 from podsim.design import Design
 from podsim.equilibrium import Equilibrium, solve
 from podsim.models.views import build
@@ -123,7 +123,7 @@ def test_layout_draws_every_cushion_array_and_the_cg(design: Design,
 
 
 def test_layout_of_the_asymmetric_pod_shows_its_off_centre_cg() -> None:
-    from podsim.cli import load_explicit
+    from podsim.api import explicit as load_explicit
 
     explicit, _ = load_explicit("asymmetric-pod")
     eq = solve(explicit)

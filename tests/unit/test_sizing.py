@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
-from podsim.constants import G0, MU0
+from podsim.assembly.elements import elements
+from podsim.assembly.massprops import mass_properties
+from podsim.assembly.statics import array_static
+from podsim.core.constants import G0, MU0
+from podsim.core.errors import DesignError
 from podsim.design import Design, Intent, from_dict, to_dict
-from podsim.elements import elements
-from podsim.equilibrium import array_static
-from podsim.errors import DesignError
-from podsim.massprops import mass_properties
 from podsim.sizing import cushions_needed, report, size
 
 

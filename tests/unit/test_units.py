@@ -1,6 +1,6 @@
 import pytest
 
-from podsim.units import parse_acceleration, parse_quantity
+from podsim.core.units import parse_acceleration, parse_quantity
 
 
 @pytest.mark.parametrize(

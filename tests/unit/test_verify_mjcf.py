@@ -8,10 +8,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from podsim.cli import load_explicit
+from podsim.api import explicit as load_explicit
+from podsim.assembly.massprops import mass_properties
+from podsim.core.errors import DesignError
 from podsim.equilibrium import Equilibrium, solve
-from podsim.errors import DesignError
-from podsim.massprops import mass_properties
 from podsim.verify.pod import BODY, PodDescription, describe
 
 mujoco = pytest.importorskip("mujoco", reason="MuJoCo is the 'verify' extra (podsim[verify])")
@@ -50,7 +50,7 @@ def test_mjcf_is_well_formed_and_names_every_dof_element_and_keyframe(pod: mm.Mu
 def test_masses_and_composite_inertia_are_the_designs(pod: mm.MujocoPod, eq: Equilibrium
                                                       ) -> None:
     """MuJoCo's compiled masses are the design's, and MuJoCo's own composition of them (its
-    mass matrix at qpos = 0) is the whole-pod inertia of ``podsim.massprops`` for the rigid
+    mass matrix at qpos = 0) is the whole-pod inertia of ``podsim.assembly.massprops`` for the rigid
     3-DOF pod, and the body's own for the 7-DOF body (whose frame carries the trim roll phi,
     so its pitch inertia is cos^2 phi I_yy + sin^2 phi I_zz). Round-off only (1e-12): the
     parallel-axis sums are of a few terms of up to 1e6 kg m^2."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from functools import cache
 
-from podsim.cli import load_explicit
+from podsim.api import explicit as load_explicit
 from podsim.equilibrium import Equilibrium, solve
 
 CASES = [(d, v) for d in ("industrial-pod", "asymmetric-pod") for v in ("3dof", "7dof")]

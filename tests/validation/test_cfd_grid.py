@@ -23,9 +23,9 @@ from pathlib import Path
 
 import pytest
 
-from podsim.cfd.axisym import ThinFilmCase
-from podsim.cfd.foam import have_openfoam
-from podsim.cfd.runner import run_cases
+from podsim.cfd.cases.axisym import ThinFilmCase
+from podsim.cfd.openfoam.foam import have_openfoam
+from podsim.cfd.openfoam.runner import run_cases
 from podsim.forces.gas import Ambient
 from podsim.forces.thinfilm import ThinFilmPad
 

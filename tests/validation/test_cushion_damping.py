@@ -29,7 +29,7 @@ import pytest
 from numpy.typing import NDArray
 from scipy.integrate import solve_ivp
 
-from podsim.constants import R_AIR
+from podsim.core.constants import R_AIR
 from podsim.forces.cushion import PlenumCushion
 from podsim.forces.gas import Ambient, orifice_mass_flow, orifice_mass_flow_partials
 

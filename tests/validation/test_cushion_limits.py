@@ -9,7 +9,7 @@ import pytest
 from scipy.special import gamma as gamma_fn
 from scipy.special import gammainc
 
-from podsim.constants import R_AIR
+from podsim.core.constants import R_AIR
 from podsim.forces.cushion import PlenumCushion, ThinFilmPad
 from podsim.forces.gas import Ambient, critical_flow_function
 

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from scipy.optimize import root
 
-from podsim.constants import G0
+from podsim.assembly.statics import array_static
+from podsim.core.constants import G0
 from podsim.design import Design
-from podsim.equilibrium import Equilibrium, array_static, solve
+from podsim.equilibrium import Equilibrium, solve
 from podsim.forces import inductrack
 
 

@@ -23,7 +23,7 @@ from decimal import Decimal
 import numpy as np
 import pytest
 
-from podsim.constants import MU0
+from podsim.core.constants import MU0
 from podsim.forces import inductrack
 from podsim.forces.inductrack import HalbachArray, LadderTrack, evaluate, magnet_mass
 

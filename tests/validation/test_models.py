@@ -17,9 +17,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from podsim.analysis.modal import modes
-from podsim.constants import G0
+from podsim.assembly.statics import array_static
+from podsim.core.constants import G0
 from podsim.design import Design, load
-from podsim.equilibrium import Equilibrium, array_static, solve
+from podsim.equilibrium import Equilibrium, solve
 from podsim.models.kinematics import geometric_stiffness
 from podsim.models.views import VIEWS, build
 

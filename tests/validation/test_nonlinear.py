@@ -12,8 +12,8 @@ from presets import equilibrium
 from podsim.analysis import maneuvers as mv
 from podsim.analysis.measures import measures
 from podsim.analysis.timeresponse import simulate
+from podsim.core.errors import DesignError
 from podsim.equilibrium import Equilibrium
-from podsim.errors import DesignError
 from podsim.models.nonlinear import TOUCHDOWN_GAP, NonlinearModel, build_nonlinear
 from podsim.models.views import build
 

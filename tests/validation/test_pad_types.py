@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from podsim.constants import G0
+from podsim.assembly.elements import elements
+from podsim.core.constants import G0
 from podsim.design import Design, Intent, from_dict, to_dict
-from podsim.elements import elements
 from podsim.equilibrium import solve
 from podsim.sizing import report, size
 
@@ -85,7 +85,7 @@ def test_track_given_as_r_and_l_equals_track_from_geometry(design: Design) -> No
 
 
 def test_track_needs_one_description(design: Design) -> None:
-    from podsim.errors import DesignError
+    from podsim.core.errors import DesignError
 
     data = to_dict(design)
     data["track"]["resistance"] = 1e-3

@@ -17,10 +17,10 @@ import pytest
 from scipy.special import gamma
 from scipy.stats import spearmanr
 
-from podsim.cfd.reynolds import FilmGrid, Orifice, solve_fed, solve_film
-from podsim.cfd.shapes import make_shape, shape_names
-from podsim.cfd.shapestudy import run_study, validation_point
-from podsim.constants import R_AIR
+from podsim.cfd.studies.shapestudy import run_study, validation_point
+from podsim.core.constants import R_AIR
+from podsim.film.reynolds import FilmGrid, Orifice, solve_fed, solve_film
+from podsim.film.shapes import make_shape, shape_names
 from podsim.forces.gas import Ambient
 from podsim.forces.thinfilm import ThinFilmPad
 
@@ -220,7 +220,7 @@ def test_design_point_ranking() -> None:
     Re* ~ 17, entrance Mach ~ 0.5), the ranking is geometric as at A4; the circle keeps its
     lead (next: hexagon at -1.3 %).
     """
-    from podsim.cfd.shapestudy import design_point
+    from podsim.cfd.studies.shapestudy import design_point
 
     pt = design_point(cells=100)
     assert pt.pressure == pytest.approx(9584.3, rel=1e-3) and pt.gap == 1e-3
@@ -239,7 +239,7 @@ def test_design_point_ranking() -> None:
 def test_shipped_data_regenerates() -> None:
     """The shipped validation study is reproduced by re-running it (deterministic solver),
     circle first in every shipped study, and the provenance names the regenerating command."""
-    from podsim.cfd.shapestudy import shipped_study
+    from podsim.cfd.studies.shapestudy import shipped_study
 
     data = shipped_study()
     prov = data["provenance"]

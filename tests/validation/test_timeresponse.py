@@ -17,13 +17,13 @@ import pytest
 
 from podsim.analysis import maneuvers as mv
 from podsim.analysis.measures import measures
+from podsim.analysis.simulation import run, touchdown_free_scale
 from podsim.analysis.timeresponse import default_dt, simulate
 from podsim.design import Design
 from podsim.equilibrium import solve
 from podsim.models.kinematics import X_AXIS, Dof, Element, RigidBody
 from podsim.models.linear import LinearModel, assemble
 from podsim.models.views import build
-from podsim.simulation import run, touchdown_free_scale
 
 G = 9.80665
 A = 0.5 * G
@@ -117,7 +117,12 @@ def test_exact_solver_agrees_with_solve_ivp(pod: dict[str, LinearModel], view: s
     for var in ("displacement", "velocity"):
         x, y = exact[var].values, ode[var].values
         scale = np.abs(x).max(axis=0)
-        assert np.abs(x - y).max(axis=0) / scale == pytest.approx(0, abs=1e-7), var
+        moving = scale > 0
+        # Regression: the symmetric pod's roll is exactly 0 in both solvers with some numpy
+        # builds, and 0/0 made the relative check fail; a quiet DOF must stay exactly quiet.
+        assert np.abs(y[:, ~moving]).max(initial=0.0) == 0.0, var
+        rel = np.abs(x - y)[:, moving].max(axis=0) / scale[moving]
+        assert rel == pytest.approx(0, abs=1e-7), var
     assert ode.attrs["solver"] == "ode" and exact.attrs["solver"] == "exact"
 
 
@@ -222,7 +227,7 @@ def test_default_step_resolves_the_highest_mode(pod: dict[str, LinearModel]) -> 
                                                ({"dt": 1e-9}, "dt")])
 def test_bad_settings_name_the_field(pod: dict[str, LinearModel], kwargs: dict[str, object],
                                      field: str) -> None:
-    from podsim.errors import DesignError
+    from podsim.core.errors import DesignError
 
     with pytest.raises(DesignError) as info:
         simulate(pod["7dof"], mv.constant(A, 10.0), **kwargs)  # type: ignore[arg-type]

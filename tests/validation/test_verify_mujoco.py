@@ -14,7 +14,7 @@ import pytest
 from presets import CASES, equilibrium
 
 from podsim.analysis.modal import modes
-from podsim.constants import G0
+from podsim.core.constants import G0
 from podsim.equilibrium import Equilibrium
 from podsim.models.views import build
 from podsim.verify.pod import describe

@@ -20,8 +20,8 @@ from typing import Any
 
 import numpy as np
 
-from podsim.constants import G0
-from podsim.errors import DesignError, Problem
+from podsim.core.constants import G0
+from podsim.core.errors import DesignError, Problem
 
 KINDS = ("cruise", "constant", "linear", "scurve", "table")
 
@@ -29,6 +29,22 @@ KINDS = ("cruise", "constant", "linear", "scurve", "table")
 #: 0.5 g mean over 10 s allows at all (4 a_mean / T = 1.96 m/s^3, a triangle) that still gives
 #: a plateau; its peak, 0.68 g, stays below Hyperloop Alpha's 1 g propulsion limit (eds.md).
 DEFAULT_JERK = 2.5
+
+
+@dataclass(frozen=True)
+class ManeuverDefaults:
+    """The default maneuver of MODEL.md §9, in one place: a mean acceleration of 0.5 g
+    (Hyperloop Alpha's passenger limit) over T = 10 s, simulated to 15 s, S-curves limited to
+    :data:`DEFAULT_JERK`."""
+
+    mean_accel: float = 0.5 * G0  # [m/s^2]
+    duration: float = 10.0  # [s]
+    t_end: float = 15.0  # [s]
+    jerk: float = DEFAULT_JERK  # [m/s^3]
+
+
+#: The default maneuver (see :class:`ManeuverDefaults`).
+DEFAULT = ManeuverDefaults()
 
 
 @dataclass(frozen=True)
@@ -228,7 +244,7 @@ def table(path: Path | str, braking: bool = False) -> Profile:
     no brackets means SI). Repeat a time to make a jump. a = 0 before the first and after the
     last row; the duration is the last time.
     """
-    from podsim.units import parse_quantity
+    from podsim.core.units import parse_quantity
 
     where = str(path)
     try:

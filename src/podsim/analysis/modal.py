@@ -25,7 +25,7 @@ import numpy as np
 from scipy.linalg import eig, eigh
 from scipy.optimize import linear_sum_assignment
 
-from podsim.jsonsafe import plain
+from podsim.core.jsonsafe import plain
 from podsim.models.linear import LinearModel
 
 RIGID_TOL = 1e-9

@@ -32,7 +32,7 @@ import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
 from podsim.analysis.maneuvers import Profile
-from podsim.errors import DesignError, Problem, SolverError
+from podsim.core.errors import DesignError, Problem, SolverError
 from podsim.models.linear import LinearModel
 from podsim.models.nonlinear import NonlinearModel, NonlinearSystem
 
@@ -271,7 +271,7 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
     """
     import xarray as xr
 
-    from podsim import __version__
+    from podsim.core.provenance import podsim_version
 
     model = source.linear if isinstance(source, NonlinearModel) else source
     n = model.size
@@ -328,7 +328,7 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
             "gap_kind": ("gap_element", [model.elements[i].kind for i in gaps]),
         },
         attrs={
-            "podsim_version": __version__,
+            "podsim_version": podsim_version(),
             "design": str(op.get("design", "")),
             "design_sha256": str(op.get("design_sha256", "")),
             "model": model.view,

@@ -1,16 +1,9 @@
-"""OpenFOAM cushion CFD (MODEL.md §3c): case writers, parallel cached runner, lift map.
+"""OpenFOAM cushion CFD (MODEL.md §3c), a leaf of podsim: nothing else imports it.
 
-Modules (import them directly; nothing heavy happens at import):
+- :mod:`podsim.cfd.openfoam`: dictionaries, running, log parsing, the parallel cached runner;
+- :mod:`podsim.cfd.cases`: the case writers (wedge blocks, thin film, plenum, 3-D square);
+- :mod:`podsim.cfd.studies`: the lift map and its fit, the grid study, the shape study.
 
-- :mod:`podsim.cfd.foam` -- generic OpenFOAM dictionary/field writing, running, log parsing.
-- :mod:`podsim.cfd.runner` -- :class:`~podsim.cfd.runner.CaseSpec`, convergence judgement,
-  parallel cached execution.
-- :mod:`podsim.cfd.foam_run` -- running utilities, log and result parsing (re-exported by foam).
-- :mod:`podsim.cfd.blocks` -- structured multi-block blockMeshDict of a wedge.
-- :mod:`podsim.cfd.axisym` -- shared wedge set-up and the thin-film case.
-- :mod:`podsim.cfd.plenum_case` -- the paper's plenum cushion case.
-- :mod:`podsim.cfd.liftmap` -- the supply-pressure x gap map, its fit and the ROM comparison.
-- :mod:`podsim.cfd.cli` -- ``podsim cfd case`` / ``podsim cfd map``.
-
-The shipped map (``data/circle_map.json``) is read by :func:`podsim.cfd.liftmap.shipped_map`.
+The maps it ships are written to ``podsim/forces/data`` and read by :mod:`podsim.forces.tables`
+without any CFD code; the film solver and the pad shapes are in :mod:`podsim.film`.
 """

@@ -1,37 +1,45 @@
 """Cross-field rules of designs and intents, each reported as a :class:`Problem`.
 
 Single-field rules (types, units, signs) are in the schemas; here: references between parts,
-the body outline, overlaps, and whether the pod can levitate at all.
+the body outline and overlaps. Nothing here evaluates a force law: whether the pod can levitate
+and whether it fits its tube are judged by :mod:`podsim.assembly.feasibility`.
 """
 
 from __future__ import annotations
 
 import math
 from collections import Counter
-from typing import Any
+from typing import TYPE_CHECKING
 
-import numpy as np
+from podsim.core.errors import Problem
+from podsim.design.tree import has_path, to_dict
 
-from podsim.constants import G0
-from podsim.design.intent import Intent
-from podsim.design.schema import Design, Envelope
-from podsim.errors import Problem
-
-_TOUCH_GAP = 1e-6  # [m] "any gap": lift is evaluated down to a 1 um clearance
-
+if TYPE_CHECKING:  # types only: the schemas import this module to validate themselves
+    from podsim.design.intent import Intent
+    from podsim.design.schema import Design, Envelope
 
 def check(obj: Design | Intent) -> list[Problem]:
-    if isinstance(obj, Design):
+    """Every cross-field rule ``obj`` breaks (empty when it is a consistent file)."""
+    if obj.kind == "design":
         problems = _design_refs(obj)
         if not problems:
-            problems = _design_geometry(obj)
-        if not problems:
-            problems = _notes(obj) + _design_levitation(obj)
+            problems = _design_geometry(obj) + _notes(obj) + _design_pressures(obj)
         return problems
-    problems = _intent_geometry(obj) + _notes(obj)
-    if not problems:
-        problems = _intent_levitation(obj)
-    return problems
+    return _intent_geometry(obj) + _notes(obj) + _intent_pressures(obj)
+
+
+def _design_pressures(d: Design) -> list[Problem]:
+    return [Problem(f"pads.{name}.supply_pressure", pad.supply_pressure,
+                    f"must exceed the tube pressure {d.tube.pressure} Pa")
+            for name, pad in d.pads.items() if pad.supply_pressure <= d.tube.pressure]
+
+
+def _intent_pressures(it: Intent) -> list[Problem]:
+    top = it.cushions.max_supply_pressure
+    if top <= it.tube.pressure:
+        return [Problem("cushions.max_supply_pressure", top,
+                        f"must exceed the tube pressure {it.tube.pressure} Pa")]
+    return []
 
 
 def _duplicates(names: list[str], field: str) -> list[Problem]:
@@ -186,117 +194,9 @@ def _intent_geometry(it: Intent) -> list[Problem]:
 
 
 def _notes(obj: Design | Intent) -> list[Problem]:
-    from podsim.design.io import to_dict
-
     data = to_dict(obj)
     out = []
     for key in obj.notes:
-        if not _has_path(data, key):
+        if not has_path(data, key):
             out.append(Problem(f"notes.{key}", obj.notes[key], "note refers to no field"))
     return out
-
-
-def _has_path(data: Any, path: str) -> bool:
-    node = data
-    for token in path.replace("]", "").split("."):
-        head, *indices = token.split("[")
-        parts: list[Any] = ([head] if head else []) + [int(i) for i in indices if i.isdigit()]
-        for part in parts:
-            if isinstance(part, int):
-                if not isinstance(node, list) or part >= len(node):
-                    return False
-            elif not isinstance(node, dict) or part not in node:
-                return False
-            node = node[part]
-    return True
-
-
-def _pad_models(d: Design) -> tuple[dict[str, Any], list[Problem]]:
-    """Each pad's force law, or the rule its parameters break."""
-    from podsim.design.build import pad_model
-
-    models, out = {}, []
-    for name, pad in d.pads.items():
-        if pad.supply_pressure <= d.tube.pressure:
-            out.append(Problem(f"pads.{name}.supply_pressure", pad.supply_pressure,
-                               f"must exceed the tube pressure {d.tube.pressure} Pa"))
-            continue
-        try:
-            with np.errstate(all="ignore"):
-                models[name] = pad_model(pad, d.tube)
-        except (ValueError, ArithmeticError) as exc:
-            if pad.type == "map":
-                field, value = ((f"pads.{name}.table", pad.table) if pad.table is not None
-                                else (f"pads.{name}.points", "<table>"))
-            else:
-                field, value = f"pads.{name}", pad.type
-            out.append(Problem(field, value, str(exc)))
-    return models, out
-
-
-def _smallest_gap(model: Any, default: float) -> float:
-    from podsim.forces.cushion_map import CushionMap
-
-    return float(model.h_range[0]) if isinstance(model, CushionMap) else default
-
-
-def _design_levitation(d: Design) -> list[Problem]:
-    """Can the pod carry its weight at all? The rigid pod is lowered until a cushion reaches
-    the smallest gap its model covers (``GAP_RANGE[0]``, or a fitted map's smallest tabulated
-    gap: a fit says nothing below its table); the total lift there (cushions at their gaps,
-    arrays on their loaded links) is the largest heave alone can give, since every lift falls
-    with the gap. Less than the weight: no equilibrium exists."""
-    from podsim.elements import elements
-    from podsim.equilibrium import array_static
-    from podsim.errors import SolverError
-    from podsim.forces import inductrack
-    from podsim.forces.cushion import GAP_RANGE
-
-    _, out = _pad_models(d)
-    if out:
-        return out
-    try:
-        with np.errstate(all="ignore"):
-            parts = elements(d)
-            z = max(_smallest_gap(c.model, GAP_RANGE[0]) - c.ref_gap for c in parts.cushions)
-            lowest = min(c.ref_gap + z for c in parts.cushions)
-            lift = 0.0
-            for c in parts.cushions:
-                lift += float(c.model.evaluate(c.supply_pressure, c.ref_gap + z,
-                                               parts.ambient).lift)
-            for m in parts.magnets:
-                try:
-                    lift += float(array_static(m, z, parts.speed)[1].lift)
-                except SolverError:  # the array would touch first: bound by its largest lift
-                    lift += float(inductrack.lift(m.array, m.circuit, m.length, _TOUCH_GAP,
-                                                  parts.speed))
-    except (ValueError, ArithmeticError) as exc:
-        return [Problem("pads", "<design>", f"force laws cannot be evaluated: {exc}")]
-    weight = d.total_mass * G0
-    if not math.isfinite(lift) or lift <= weight:
-        return [Problem("pads", {k: p.supply_pressure for k, p in d.pads.items()},
-                        f"the design cannot levitate at any gap: lowered until a cushion gap is "
-                        f"{lowest:g} m it lifts {lift:.6g} N, less than its weight "
-                        f"{weight:.6g} N (raise the supply pressure or the speed)")]
-    return []
-
-
-def _intent_levitation(it: Intent) -> list[Problem]:
-    from podsim.design.build import ambient, pad_model
-
-    lay = it.cushions
-    if lay.max_supply_pressure <= it.tube.pressure:
-        return [Problem("cushions.max_supply_pressure", lay.max_supply_pressure,
-                        f"must exceed the tube pressure {it.tube.pressure} Pa")]
-    try:
-        with np.errstate(all="ignore"):
-            per = float(pad_model(lay.pad, it.tube).max_lift(lay.max_supply_pressure,
-                                                             ambient(it.tube)))
-    except (ValueError, ArithmeticError) as exc:
-        return [Problem("cushions.pad", lay.pad.type, f"force law cannot be evaluated: {exc}")]
-    need = it.vehicle.mass * G0 * (1.0 - it.magnets.eds_share)
-    if not math.isfinite(per) or per * lay.count <= need:
-        return [Problem("cushions.max_supply_pressure", lay.max_supply_pressure,
-                        f"the cushions cannot carry their share at any gap: {lay.count} x "
-                        f"{per:.6g} N < {need:.6g} N")]
-    return []

@@ -7,7 +7,7 @@ from typing import Annotated, Any
 from annotated_types import Ge, Gt, Le, Lt
 from pydantic import BeforeValidator
 
-from podsim.units import parse_quantity
+from podsim.core.units import parse_quantity
 
 
 def _kind(kind: str) -> BeforeValidator:

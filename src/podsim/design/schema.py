@@ -10,11 +10,12 @@ Cross-field rules (references, outline, overlaps, levitation) live in :mod:`pods
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Literal, TypeVar
 
 from annotated_types import Ge, Le
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, StrictInt, model_validator
 
+from podsim.core.errors import DesignError, Problem
 from podsim.design.quantities import (
     Coefficient,
     Fraction,
@@ -38,6 +39,8 @@ from podsim.design.quantities import (
     PosTemperature,
     Speed,
 )
+from podsim.design.tree import set_path, to_dict
+from podsim.design.validation import validate_model
 
 Name = Annotated[str, Field(min_length=1, max_length=64, pattern=r"^[A-Za-z0-9_.\-]+$")]
 
@@ -158,7 +161,7 @@ class MapGeometry(Strict):
 
     The table is either given inline (``points``) or named (``table``): a map shipped with
     podsim from its own OpenFOAM runs (``"cfd-circle"``: the paper's circular plenum cushion,
-    ``"cfd-film"``: the centrally fed thin film; :mod:`podsim.cfd.liftmap`), fitted at
+    ``"cfd-film"``: the centrally fed thin film; :mod:`podsim.cfd.studies.liftmap`), fitted at
     ``degree`` and valid at the tube pressure it was computed for.
     """
 
@@ -322,13 +325,31 @@ class Design(Strict):
 
     def replace(self, changes: dict[str, object]) -> Design:
         """A new, fully re-validated design with dotted-path ``changes`` applied."""
-        from podsim.design.io import replace_fields
-
-        result = replace_fields(self, changes)
-        assert isinstance(result, Design)
-        return result
+        return replaced(self, changes)
 
     @property
     def total_mass(self) -> float:
         return self.body.mass + sum(m.mass for m in self.modules)
 
+
+S = TypeVar("S", bound=BaseModel)
+
+
+def replaced(obj: S, changes: dict[str, object]) -> S:
+    """A re-validated copy of ``obj`` with dotted-path changes
+    (``{"body.cg.x": 0.5, "cushions[3].gap": "1 mm"}``) applied.
+
+    Raises
+    ------
+    DesignError
+        Naming the path when it is not a field, or every rule the changed object breaks.
+    """
+    data = to_dict(obj)
+    kind = getattr(obj, "kind", "design")
+    for path, value in changes.items():
+        try:
+            set_path(data, path, value)
+        except (KeyError, IndexError, TypeError, ValueError):
+            raise DesignError(Problem(path, value, f"is not a field of the {kind}"),
+                              getattr(obj, "name", None)) from None
+    return validate_model(type(obj), data, f"{getattr(obj, 'name', kind)} (modified)")

@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
-from podsim.errors import SolverError
+from podsim.core.errors import SolverError
 
 FloatArray = NDArray[np.float64]
 Residual = Callable[[FloatArray], tuple[FloatArray, FloatArray]]

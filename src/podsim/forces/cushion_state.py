@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from podsim.constants import GAMMA_AIR
+from podsim.core.constants import GAMMA_AIR
 from podsim.forces.gas import (
     Ambient,
     _require_above,

@@ -2,7 +2,7 @@
 
 Everything here is SI, vectorised with numpy broadcasting and free of model choices beyond those
 stated: air is an ideal gas with the specific gas constant and ratio of specific heats of
-:mod:`podsim.constants`; viscosity follows Sutherland's law.
+:mod:`podsim.core.constants`; viscosity follows Sutherland's law.
 
 The orifice law (MODEL.md §3a, cushion.md A1') is the isentropic nozzle flow of a perfect gas from
 a reservoir at ``p_up`` into a receiver at ``p_down`` with a discharge coefficient ``C``
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from podsim.constants import (
+from podsim.core.constants import (
     GAMMA_AIR,
     R_AIR,
     SUTHERLAND_MU_REF,
@@ -101,7 +101,8 @@ def sutherland_viscosity(temperature: ArrayLike) -> FloatArray:
     """Dynamic viscosity of air [Pa s] from Sutherland's law.
 
     ``mu = mu_ref (T/T_ref)**1.5 (T_ref + S)/(T + S)`` with the constants of
-    :mod:`podsim.constants` (White, *Viscous Fluid Flow*, 3rd ed., Table 1-2). Accurate to about
+    :mod:`podsim.core.constants` (White, *Viscous Fluid Flow*, 3rd ed., Table 1-2). Accurate to
+    about
     2 % for 170-1900 K; independent of pressure down to the slip regime.
     """
     t = _require_positive("temperature", temperature, "K")
@@ -127,7 +128,8 @@ class Ambient:
     Notes
     -----
     The gas constant and the ratio of specific heats are those of air
-    (:data:`podsim.constants.R_AIR`, :data:`podsim.constants.GAMMA_AIR`); they are physical
+    (:data:`podsim.core.constants.R_AIR`, :data:`podsim.core.constants.GAMMA_AIR`); they are
+    physical
     constants, not inputs.
     """
 

@@ -39,7 +39,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from podsim.constants import MU0
+from podsim.core.constants import MU0
 
 __all__ = [
     "Circuit",

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from podsim.constants import GAMMA_AIR, R_AIR
+from podsim.core.constants import GAMMA_AIR, R_AIR
 from podsim.forces._roots import solve_decreasing
 from podsim.forces.cushion_state import (
     _X_CRIT,

@@ -42,11 +42,12 @@ from typing import Any
 
 import numpy as np
 
+from podsim.assembly.elements import CushionElement, MagnetElement
+from podsim.assembly.statics import array_static
+from podsim.core.errors import DesignError, Problem, SolverError
 from podsim.design.schema import Design
-from podsim.elements import CushionElement, MagnetElement
-from podsim.equilibrium import Equilibrium, array_static
+from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
-from podsim.errors import DesignError, Problem, SolverError
 from podsim.forces import inductrack
 from podsim.models.linear import LinearModel
 from podsim.models.views import _front_rear, _shares, build

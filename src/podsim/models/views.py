@@ -18,12 +18,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from podsim.constants import G0
+from podsim.assembly.massprops import point_inertia
+from podsim.core.constants import G0
+from podsim.core.errors import DesignError, Problem
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
-from podsim.errors import DesignError, Problem
-from podsim.massprops import point_inertia
 from podsim.models.kinematics import X_AXIS, Z_AXIS, Dof, Element, RigidBody
 from podsim.models.linear import LinearModel, assemble
 
@@ -103,7 +103,7 @@ def _cushions(eq: Equilibrium, body: str) -> list[Element]:
 
 
 def _module_points(eq: Equilibrium) -> dict[str, np.ndarray]:
-    from podsim.massprops import module_y
+    from podsim.assembly.massprops import module_y
 
     return {m.name: placed(eq, np.array([m.x, module_y(eq.design, m.name), m.z]))
             for m in eq.design.modules}

@@ -9,6 +9,7 @@ results) and turns them into files for people; nothing here computes physics.
   inline CSS and the figures embedded as data URIs (opens offline, needs no JavaScript).
 - :mod:`podsim.report.markdown`: :func:`~podsim.report.markdown.render_markdown`.
 - :mod:`podsim.report.tables`: the rows both reports share (units at the edge, measures).
-- :mod:`podsim.report.browser`: a headless Chromium to load a report, dump its DOM and save a
-  screenshot (used by the tests).
+
+The headless-browser probe the tests use to open a report lives with the tests
+(``tests/integration/browser.py``).
 """

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from podsim.constants import G0
+from podsim.core.constants import G0
 
 if TYPE_CHECKING:
     import xarray as xr
@@ -81,7 +81,7 @@ def new_figure(width: float, height: float) -> Figure:
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
     except ImportError as exc:
-        from podsim.errors import MissingDependency
+        from podsim.core.errors import MissingDependency
 
         raise MissingDependency("podsim's figures need matplotlib: pip install "
                                 f"'podsim[report]' ({exc})") from exc

@@ -9,14 +9,15 @@ masses and linearised elements, without podsim's assembly (:mod:`podsim.models`)
 - :mod:`podsim.verify.symbolic`: equations of motion by Kane's method
   (``sympy.physics.mechanics``), linearised symbolically about the equilibrium;
 - :mod:`podsim.verify.compare`: the per-mode table (frequencies, relative errors, MAC);
-- :mod:`podsim.verify.cli`: ``podsim verify``.
+- :mod:`podsim.cli.verify`: ``podsim verify``.
 
 :mod:`podsim.verify.pod` holds what both engines read: a ``PodDescription``, built by
 ``describe`` straight from the design and its static equilibrium
 (:func:`podsim.equilibrium.solve`): body and module masses, positions and inertias from the
 design, and each element's stiffness, damping and static force from the equilibrium's
-per-element results. It does not use :mod:`podsim.models` or :mod:`podsim.massprops`'s
-composition (only the design's own body inertia, :func:`podsim.massprops.body_inertia`, which
+per-element results. It does not use :mod:`podsim.models` or :mod:`podsim.assembly.massprops`'s
+composition (only the design's own body inertia, :func:`podsim.assembly.massprops.body_inertia`,
+which
 is part of the design's definition).
 
 Conventions (MODEL.md §1): design frame x forward, y left, z up, cushion faces at z = 0;

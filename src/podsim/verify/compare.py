@@ -34,13 +34,12 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import linear_sum_assignment
 
-from podsim import __version__
 from podsim.analysis.maneuvers import Profile
-from podsim.constants import G0
+from podsim.core.jsonsafe import plain
+from podsim.core.provenance import podsim_version
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
-from podsim.jsonsafe import plain
 from podsim.models.linear import LinearModel
 from podsim.verify import mujoco_model, symbolic
 from podsim.verify.mujoco_model import MujocoPod, MujocoSettings
@@ -169,7 +168,7 @@ def _rel(a: np.ndarray, b: np.ndarray) -> float:
 def _versions() -> dict[str, str]:
     import scipy
 
-    out = {"podsim": __version__, "numpy": np.__version__, "scipy": scipy.__version__}
+    out = {"podsim": podsim_version(), "numpy": np.__version__, "scipy": scipy.__version__}
     for name in ("mujoco", "sympy"):
         try:
             out[name] = __import__(name).__version__
@@ -227,10 +226,10 @@ def verify(design: Design | Equilibrium, view: str = "3dof", *, static_loads: bo
                              "K": _rel(k_s, ours.K), "b": _rel(b_s, ours.b)}}
     agreement = None
     if response:
-        from podsim.analysis.maneuvers import constant
+        from podsim.analysis.maneuvers import DEFAULT, constant
 
-        profile = constant(0.5 * G0, 10.0)
-        agreement = response_agreement(pod, ours, lambda t: float(profile.accel(t)), 15.0,
+        profile = constant(DEFAULT.mean_accel, DEFAULT.duration)
+        agreement = response_agreement(pod, ours, lambda t: float(profile.accel(t)), DEFAULT.t_end,
                                        breakpoints=list(profile.breakpoints()),
                                        reference=simulated(profile))
         agreement["maneuver"] = profile.describe()

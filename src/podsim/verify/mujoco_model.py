@@ -49,8 +49,8 @@ from typing import Any
 import numpy as np
 from scipy.linalg import eig
 
-from podsim.constants import G0
-from podsim.errors import MissingDependency
+from podsim.core.constants import G0
+from podsim.core.errors import MissingDependency
 from podsim.verify.pod import BODY, BodySpec, ElementSpec, PodDescription
 
 #: [kg m^2] inertia of the modules' point masses in the 7-DOF model (slide joints only: unused).

@@ -9,12 +9,12 @@ from typing import Any
 
 import numpy as np
 
-from podsim.constants import G0
+from podsim.assembly.massprops import body_inertia
+from podsim.core.constants import G0
+from podsim.core.errors import DesignError, Problem
 from podsim.design.io import design_hash
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
-from podsim.errors import DesignError, Problem
-from podsim.massprops import body_inertia
 
 #: The views the engines rebuild.
 VIEWS = ("3dof", "7dof")

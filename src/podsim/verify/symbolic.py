@@ -38,7 +38,7 @@ from typing import Any
 
 import numpy as np
 
-from podsim.constants import G0
+from podsim.core.constants import G0
 from podsim.verify.pod import BODY, PodDescription
 
 _FREEDOM_AXIS = {"x": 0, "z": 2}

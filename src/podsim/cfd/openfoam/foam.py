@@ -14,7 +14,7 @@ Stable API (shared by the axisymmetric and the 3-D cases; extend, do not change)
   the first fatal error of a solver log.
 - :func:`read_surface_values`, :func:`read_internal_field`, :func:`latest_time` -- results.
 
-Running and parsing live in :mod:`podsim.cfd.foam_run` and are re-exported here.
+Running and parsing live in :mod:`podsim.cfd.openfoam.foam_run` and are re-exported here.
 
 Conventions: SI units; pressures absolute [Pa]; OpenFOAM's ``p`` of a compressible solver is
 the absolute static pressure and ``phi`` the mass flux [kg/s] through a face.
@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from podsim.cfd.foam_run import (
+from podsim.cfd.openfoam.foam_run import (
     BASHRC,
     LogSummary,
     UtilityRun,

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.special import ellipe
 
-from podsim.errors import DesignError, Problem
+from podsim.core.errors import DesignError, Problem
 
 FloatArray = NDArray[np.float64]
 
@@ -229,7 +229,7 @@ def _ellipse_distance(x: FloatArray, y: FloatArray, a: float, b: float) -> Float
 
 
 # ------------------------------------------------------------------------------------------
-# Cut-cell geometry helpers (podsim.cfd.reynolds)
+# Cut-cell geometry helpers (podsim.film.reynolds)
 # ------------------------------------------------------------------------------------------
 def segment_crossing(
     phi: Callable[[FloatArray, FloatArray], FloatArray],

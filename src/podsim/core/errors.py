@@ -44,6 +44,16 @@ class DesignError(PodsimError, ValueError):
         return "\n".join(lines)
 
 
+class ArgumentError(PodsimError, ValueError):
+    """A bad argument to a podsim function or command (a time step, an output folder, a
+    solver name, a profile file): the problems name the argument, the value and the rule."""
+
+    def __init__(self, problems: list[Problem] | Problem) -> None:
+        self.problems = [problems] if isinstance(problems, Problem) else list(problems)
+        super().__init__("\n".join(["invalid argument: " + str(self.problems[0])]
+                                   + [f"  - {p}" for p in self.problems[1:]]))
+
+
 class SolverError(PodsimError, RuntimeError):
     """A numerical solve (root, equilibrium) that failed to converge."""
 

@@ -8,10 +8,10 @@ vertices (r0, 0), (a/2, 0), (a/2, a/2), (r0/sqrt2, r0/sqrt2), the recess edge an
 cushion.md B2), ``n_around`` across the eighth, ``n_gap`` across the film. z = 0 is the
 guideway (``ground``), z = h the pad (``pad``); the edge x = a/2 is the ``outlet`` at p_a.
 
-Solver and boundary conditions are those of the axisymmetric wedge (:mod:`podsim.cfd.axisym`,
+Solver and boundary conditions are those of the axisymmetric wedge (:mod:`podsim.cfd.cases.axisym`,
 cushion.md B2): rhoSimpleFoam laminar, perfect gas, ``transonic yes``, ``totalPressure`` p_s
 and ``totalTemperature`` at the inlet, fixed p_a at the outlet, no-slip isothermal walls. The
-initial p is the 2-D Reynolds solution (:mod:`podsim.cfd.reynolds`) and U its mean film
+initial p is the 2-D Reynolds solution (:mod:`podsim.film.reynolds`) and U its mean film
 velocity ``-(h^2/12 mu) grad p`` with a parabolic profile (cushion.md B3: needed at low p_a).
 
 Lift of the whole pad: ``F = 8 A_8 (p_pad - p_a) + pi r0^2 (p_s - p_a)``, A_8 = a^2/8 - pi r0^2/8
@@ -34,11 +34,11 @@ from typing import Any
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
-from podsim.cfd import foam
-from podsim.cfd.reynolds import FilmGrid, solve_film
-from podsim.cfd.runner import CaseSpec, Outputs
-from podsim.cfd.shapes import make_shape
-from podsim.constants import GAMMA_AIR
+from podsim.cfd.openfoam import foam
+from podsim.cfd.openfoam.runner import CaseSpec, Outputs
+from podsim.core.constants import GAMMA_AIR
+from podsim.film.reynolds import FilmGrid, solve_film
+from podsim.film.shapes import make_shape
 from podsim.forces.gas import Ambient
 
 __all__ = ["SquareFilmCase"]

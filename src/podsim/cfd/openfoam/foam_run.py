@@ -1,6 +1,6 @@
-"""Running OpenFOAM utilities and reading what they wrote (part of :mod:`podsim.cfd.foam`).
+"""Running OpenFOAM utilities and reading what they wrote (part of :mod:`podsim.cfd.openfoam.foam`).
 
-Everything here is re-exported by :mod:`podsim.cfd.foam`; import it from there.
+Everything here is re-exported by :mod:`podsim.cfd.openfoam.foam`; import it from there.
 """
 
 from __future__ import annotations

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from podsim.core.errors import Problem
 from podsim.design.schema import (
     HalbachArraySpec,
     MapGeometry,
@@ -42,7 +43,7 @@ def pad_model(pad: PlenumGeometry | ThinFilmGeometry | MapGeometry, tube: Tube) 
         return ThinFilmPad(**_kwargs(pad, ThinFilmPad))
     if pad.table is not None:
         # A shipped CFD map, refitted at the pad's degree; valid only at its own tube pressure.
-        from podsim.cfd.liftmap import shipped_table
+        from podsim.forces.tables import shipped_table
 
         shipped = shipped_table(pad.table)
         if not math.isclose(shipped["ambient_pressure"], tube.pressure, rel_tol=1e-9):
@@ -56,6 +57,16 @@ def pad_model(pad: PlenumGeometry | ThinFilmGeometry | MapGeometry, tube: Tube) 
     return CushionMap.fit(
         table[:, 0], table[:, 1], table[:, 2], ambient_pressure=tube.pressure, degree=pad.degree
     )
+
+
+def pad_problem(name: str, pad: PlenumGeometry | ThinFilmGeometry | MapGeometry,
+                exc: Exception) -> Problem:
+    """The rule a pad breaks when its force law cannot be built (``exc`` says why)."""
+    if isinstance(pad, MapGeometry):
+        if pad.table is not None:
+            return Problem(f"pads.{name}.table", pad.table, str(exc))
+        return Problem(f"pads.{name}.points", "<table>", str(exc))
+    return Problem(f"pads.{name}", getattr(pad, "type", "<pad>"), str(exc))
 
 
 def halbach(spec: HalbachArraySpec) -> HalbachArray:

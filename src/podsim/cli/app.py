@@ -15,10 +15,12 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from podsim.cfd.cli import app as cfd_app
-from podsim.errors import DesignError, PodsimError, Problem, SolverError
-from podsim.jsonsafe import dumps
-from podsim.verify.cli import verify_command
+from podsim.api import explicit as load_explicit
+from podsim.cli.cfd import app as cfd_app
+from podsim.cli.show import print_equilibrium, print_modes, print_run
+from podsim.cli.verify import verify_command
+from podsim.core.errors import DesignError, PodsimError, Problem, SolverError
+from podsim.core.jsonsafe import dumps
 
 app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
                   no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
@@ -72,17 +74,6 @@ def _fmt(value: Any) -> str:
     if isinstance(value, float):
         return f"{value:.6g}"
     return str(value)
-
-
-def load_explicit(name: str) -> tuple[Any, Any]:
-    """(explicit design, intent or None): an intent is sized on the fly."""
-    from podsim.design import Intent, load
-    from podsim.sizing import size
-
-    obj = load(name)
-    if isinstance(obj, Intent):
-        return size(obj), obj
-    return obj, None
 
 
 @design_app.command("list")
@@ -167,7 +158,7 @@ def size_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> No
 
 def _at_speed(explicit: Any, speed: str | None) -> Any:
     """The design at an off-design speed given on the command line."""
-    from podsim.units import parse_quantity
+    from podsim.core.units import parse_quantity
 
     if speed is None:
         return explicit
@@ -247,64 +238,6 @@ def modes_cmd(
     print_modes(data)
 
 
-def print_modes(data: dict[str, Any]) -> None:
-    op = data["operating_point"]
-    table = Table(title=f"Modes of the {data['model']} model of '{op['design']}' "
-                        f"at {op['speed_m_s']:.4g} m/s")
-    for col in ("#", "f [Hz]", "f_d [Hz]", "zeta"):
-        table.add_column(col, justify="right")
-    table.add_column("description")
-    for m in data["modes"]:
-        zeta = "-" if m["damping_ratio"] is None else f"{m['damping_ratio']:.4f}"
-        fd = "-" if m["damped_frequency_hz"] is None else f"{m['damped_frequency_hz']:.4g}"
-        table.add_row(str(m["number"]), f"{m['frequency_hz']:.4g}", fd, zeta, m["description"])
-    out.print(table)
-    for title, key, fmt in (("Mode shapes (largest component +1)", "shape", "{:+.3f}"),
-                            ("Kinetic energy share per DOF", "energy", "{:.1%}")):
-        grid = Table(title=title)
-        grid.add_column("#", justify="right")
-        for dof, unit in data["units"].items():
-            grid.add_column(f"{dof} [{unit}]" if key == "shape" else dof, justify="right")
-        for m in data["modes"]:
-            grid.add_row(str(m["number"]), *(fmt.format(m[key][d]) for d in data["dofs"]))
-        out.print(grid)
-    for w in data["warnings"]:
-        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
-
-
-def print_equilibrium(data: dict[str, Any]) -> None:
-    head = Table(title=f"Static equilibrium of '{data['design']['name']}'")
-    head.add_column("quantity")
-    head.add_column("value", justify="right")
-    head.add_column("unit")
-    rows = [
-        ("mass", data["mass_kg"], "kg"), ("weight", data["weight_N"], "N"),
-        ("heave (from the reference position)", data["heave_m"], "m"),
-        ("pitch (+ nose down)", data["pitch_rad"], "rad"),
-        ("roll (+ right side down)", data["roll_rad"], "rad"),
-        ("force residual / weight", data["residual"]["force_over_weight"], ""),
-        ("cushion force", data["cushion_force_N"], "N"),
-        ("EDS force", data["eds_force_N"], "N"), ("EDS load share", data["eds_load_share"], ""),
-        ("transition speed", data["transition_speed_m_s"], "m/s"),
-        ("air mass flow", data["air_mass_flow_kg_s"], "kg/s"),
-        ("air flow / Alpha 0.2 kg/s budget", data["air_flow_over_budget"], ""),
-    ]
-    for label, value, unit in rows:
-        head.add_row(label, _fmt(value), unit)
-    out.print(head)
-    table = Table(title="Elements (positions from the CG)")
-    for col in ("name", "kind", "x [m]", "y [m]", "gap [mm]", "force [N]", "k [N/m]",
-                "c [N s/m]"):
-        table.add_column(col, justify="left" if col in ("name", "kind") else "right")
-    for e in data["elements"]:
-        table.add_row(e["name"], e["kind"], f"{e['x_m']:.3f}", f"{e['y_m']:.3f}",
-                      f"{e['gap_m'] * 1e3:.4f}", f"{e['force_N']:.1f}",
-                      f"{e['stiffness_N_per_m']:.4g}", f"{e['damping_N_s_per_m']:.4g}")
-    out.print(table)
-    for w in data["warnings"]:
-        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
-
-
 @app.command("simulate")
 @_friendly
 def simulate_cmd(
@@ -340,10 +273,10 @@ def simulate_cmd(
     settings: SetOpt = None,
 ) -> None:
     """Response of a vibration model to an accelerating or braking maneuver (MODEL.md §9)."""
+    from podsim.analysis.simulation import run, warnings
+    from podsim.core.files import check_folder
     from podsim.models.nonlinear import build_nonlinear
     from podsim.models.views import build
-    from podsim.outputs import check_folder
-    from podsim.simulation import run, warnings
 
     if out_dir is not None:
         check_folder(out_dir)
@@ -368,7 +301,7 @@ def simulate_cmd(
 
 
 def _time(option: str, value: str | None) -> float | None:
-    from podsim.units import parse_quantity
+    from podsim.core.units import parse_quantity
 
     if value is None:
         return None
@@ -381,7 +314,7 @@ def _time(option: str, value: str | None) -> float | None:
 def _profile(kind: str, mean_accel: str | None, duration: str | None, braking: bool,
              jerk: str | None) -> Any:
     from podsim.analysis import maneuvers
-    from podsim.units import parse_acceleration, parse_quantity
+    from podsim.core.units import parse_acceleration, parse_quantity
 
     if kind not in maneuvers.STANDARD:
         if not kind.lower().endswith(".csv"):
@@ -394,7 +327,8 @@ def _profile(kind: str, mean_accel: str | None, duration: str | None, braking: b
                                           "(the file gives a(t) and its duration)"))
         return maneuvers.table(Path(kind), braking=braking)
     try:
-        mean = parse_acceleration(mean_accel) if mean_accel is not None else 0.5 * 9.80665
+        mean = (parse_acceleration(mean_accel) if mean_accel is not None
+                else maneuvers.DEFAULT.mean_accel)
     except ValueError as exc:
         raise DesignError(Problem("--mean-accel", mean_accel, str(exc))) from None
     if mean < 0:
@@ -407,7 +341,8 @@ def _profile(kind: str, mean_accel: str | None, duration: str | None, braking: b
         raise DesignError(Problem("--jerk", jerk, str(exc))) from None
     with _options_named({"mean_accel": "--mean-accel", "duration": "--duration",
                          "jerk": "--jerk"}):
-        return maneuvers.standard(kind, mean, 10.0 if length is None else length, braking, j)
+        return maneuvers.standard(kind, mean, maneuvers.DEFAULT.duration if length is None
+                                  else length, braking, j)
 
 
 @contextmanager
@@ -421,44 +356,20 @@ def _options_named(names: dict[str, str]) -> Iterator[None]:
 
 
 def _run_summary(explicit: Any, entry: dict[str, Any], ds: Any) -> dict[str, Any]:
-    from podsim import __version__
+    from podsim.core.provenance import podsim_version
     from podsim.design import design_hash
 
-    return {"podsim_version": __version__,
+    return {"podsim_version": podsim_version(),
             "design": {"name": explicit.name, "sha256": design_hash(explicit)},
             "settings": json.loads(ds.attrs["settings"]), "maneuver": entry}
 
 
 def _write_run(out_dir: Path, ds: Any, data: dict[str, Any]) -> None:
     from podsim.analysis.export import csv_text, to_netcdf
-    from podsim.outputs import write_folder
+    from podsim.core.files import write_folder
 
     write_folder(out_dir, {"results.nc": lambda p: to_netcdf(ds, p),
                            "results.csv": csv_text(ds), "summary.json": dumps(data)})
-
-
-def print_run(data: dict[str, Any]) -> None:
-    e = data["maneuver"]
-    kind = "nonlinear " if e.get("nonlinear") else ""
-    table = Table(title=f"{e['name']} on the {kind}{e['model']} model of "
-                        f"'{data['design']['name']}': "
-                        f"mean {e['mean_accel_m_s2']:.4g} m/s^2 over {e['duration_s']:.4g} s, "
-                        f"simulated to {e['t_end_s']:.4g} s")
-    for col in ("signal", "peak", "dynamic peak", "settling [s]", "peak at [s]"):
-        table.add_column(col, justify="left" if col == "signal" else "right")
-    for key, peak in e["peak"].items():
-        settle = e["settling_time_s"][key]
-        dof = key.rsplit("_", 1)[0]
-        table.add_row(key, f"{peak:.4g}", f"{e['dynamic_peak'][key]:.4g}",
-                      "not settled" if settle is None else f"{settle:.3f}",
-                      f"{e['peak_time_s'][dof]:.3f}")
-    out.print(table)
-    for label, value in (("min cushion gap", e["min_cushion_gap_m"]),
-                         ("min magnet gap", e["min_magnet_gap_m"])):
-        out.print(f"{label}: {'-' if value is None else f'{value * 1e3:.4f} mm'}",
-                  highlight=False)
-    for w in data["warnings"]:
-        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
 
 
 @app.command("study")

@@ -40,8 +40,8 @@ from typing import Any, Literal
 
 import numpy as np
 
-from podsim.cfd.foam import foam_version, parse_log, run_utility
-from podsim.jsonsafe import plain
+from podsim.cfd.openfoam.foam import foam_version, parse_log, run_utility
+from podsim.core.jsonsafe import plain
 
 Status = Literal["converged", "unconverged", "failed"]
 #: Bump when the case files written for the same parameters change (invalidates the cache).

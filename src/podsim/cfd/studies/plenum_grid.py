@@ -1,6 +1,7 @@
 """Grid convergence of the plenum case on levels 1-2-3 (docs/cfd.md, "Grid error").
 
-``python -m podsim.cfd.plenum_grid --cache-dir DIR --out src/podsim/cfd/data/plenum_grid.json``
+``python -m podsim.cfd.studies.plenum_grid --cache-dir DIR --out
+src/podsim/cfd/data/plenum_grid.json``
 runs (or reads from the cache) the cases of :data:`POINTS` on mesh levels 1, 2 and 3 and
 writes lift and mass flow per level, the observed order, the Richardson estimate, the grid
 error of the shipped level-1 map and the finite-difference stiffness at 10 kPa (0.9/1.1 mm).
@@ -17,15 +18,15 @@ import argparse
 import datetime as _dt
 import json
 import math
-import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from podsim.cfd.plenum_case import PlenumCase
-from podsim.jsonsafe import dumps, write_atomic
+from podsim.cfd.cases.plenum_case import PlenumCase
+from podsim.core.jsonsafe import dumps, write_atomic
+from podsim.core.provenance import git_revision
 
 #: Refinement ratio between levels (every cell count doubles per direction).
 RATIO = 2.0
@@ -111,9 +112,9 @@ def _block_spread(history: list[float], window: float, blocks: int = 4) -> float
 
 
 def main(argv: list[str] | None = None) -> int:
-    from podsim.cfd.runner import Criteria, run_cases
+    from podsim.cfd.openfoam.runner import Criteria, run_cases
 
-    ap = argparse.ArgumentParser(prog="python -m podsim.cfd.plenum_grid")
+    ap = argparse.ArgumentParser(prog="python -m podsim.cfd.studies.plenum_grid")
     ap.add_argument("--cache-dir", type=Path, required=True)
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--jobs", type=int, default=2)
@@ -142,15 +143,11 @@ def main(argv: list[str] | None = None) -> int:
             str(level)] = row
     ok = {n: {**p, "levels": {k: v for k, v in p["levels"].items()
                               if v["status"] == "converged"}} for n, p in points.items()}
-    try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                                check=False).stdout.strip()
-    except OSError:
-        commit = "unknown"
+    commit = git_revision()
     doc = {
         "kind": "plenum-grid",
         "provenance": {
-            "command": "PYTHONPATH=src python -m podsim.cfd.plenum_grid "
+            "command": "PYTHONPATH=src python -m podsim.cfd.studies.plenum_grid "
                        f"--cache-dir {args.cache_dir} --out {args.out} --jobs {args.jobs} "
                        f"--timeout {args.timeout:g}",
             "date": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),

@@ -1,7 +1,8 @@
 """``podsim cfd``: one OpenFOAM cushion case, or the supply-pressure x gap lift map.
 
-Thin layer: parses options (unit strings via :func:`podsim.units.parse_quantity`), calls
-:mod:`podsim.cfd.liftmap` / :mod:`podsim.cfd.runner`, prints. Bad input exits with code 2 and
+Thin layer: parses options (unit strings via :func:`podsim.core.units.parse_quantity`), calls
+:mod:`podsim.cfd.studies.liftmap` / :mod:`podsim.cfd.openfoam.runner`, prints. Bad input exits with
+code 2 and
 a message naming the option, the value and the rule; a missing OpenFOAM exits with code 2 too.
 """
 
@@ -20,8 +21,9 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from podsim.errors import DesignError, PodsimError, Problem
-from podsim.jsonsafe import dumps, write_atomic
+from podsim.cli.common import positive_quantity
+from podsim.core.errors import DesignError, PodsimError, Problem
+from podsim.core.jsonsafe import dumps, write_atomic
 
 app = typer.Typer(help="Air-cushion CFD with OpenFOAM (MODEL.md §3c).", no_args_is_help=True,
                   add_completion=False, pretty_exceptions_enable=False)
@@ -59,23 +61,11 @@ def _friendly(func: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
-def _quantity(option: str, text: str, kind: str) -> float:
-    from podsim.units import parse_quantity
-
-    try:
-        value = parse_quantity(text, kind)
-    except ValueError as exc:
-        raise DesignError(Problem(option, text, str(exc))) from None
-    if not value > 0.0:
-        raise DesignError(Problem(option, text, f"must be a positive {kind}"))
-    return value
-
-
 def _list(option: str, text: str, kind: str) -> list[float]:
     items = [s for s in (t.strip() for t in text.split(",")) if s]
     if not items:
         raise DesignError(Problem(option, text, f"must be a comma-separated list of {kind}s"))
-    values = [_quantity(option, s, kind) for s in items]
+    values = [positive_quantity(option, s, kind) for s in items]
     if len(set(values)) != len(values):
         raise DesignError(Problem(option, text, "values must be distinct"))
     return sorted(values)
@@ -97,8 +87,8 @@ def _guard_check(kind: str, guard: bool) -> None:
 
 
 def _checks(kind: str, level: int, jobs: int, p_ambient: float, pressures: list[float]) -> None:
-    from podsim.cfd.foam import have_openfoam
-    from podsim.cfd.liftmap import KINDS
+    from podsim.cfd.openfoam.foam import have_openfoam
+    from podsim.cfd.studies.liftmap import KINDS
 
     if kind not in KINDS:
         raise DesignError(Problem("--kind", kind, f"must be one of {', '.join(KINDS)}"))
@@ -155,13 +145,14 @@ def case_cmd(
     guard: GuardOpt = False,
 ) -> None:
     """Run one case: lift, mass flow in/out, pressures, convergence status and reason."""
-    from podsim.cfd.liftmap import map_specs
-    from podsim.cfd.runner import run_cases
+    from podsim.cfd.openfoam.runner import run_cases
+    from podsim.cfd.studies.liftmap import map_specs
 
-    ps, h = _quantity("--p-supply", p_supply, "pressure"), _quantity("--gap", gap, "length")
+    ps = positive_quantity("--p-supply", p_supply, "pressure")
+    h = positive_quantity("--gap", gap, "length")
     _range("--gap", gap, [h], MAX_GAP, "5 mm")
     _range("--p-supply", p_supply, [ps], MAX_SUPPLY, "100 kPa")
-    limit = _quantity("--timeout", timeout, "time")
+    limit = positive_quantity("--timeout", timeout, "time")
     geom, tube = _geometry(design)
     _checks(kind, level, jobs, tube.pressure, [ps])
     _guard_check(kind, guard)
@@ -225,14 +216,14 @@ def map_cmd(
     ``--out`` is written only when every case has finished (atomically); failed or
     unconverged points are kept in the table with their reason and never fitted.
     """
-    from podsim.cfd.liftmap import build_map, map_specs, provenance
-    from podsim.cfd.runner import Criteria, run_cases
+    from podsim.cfd.openfoam.runner import Criteria, run_cases
+    from podsim.cfd.studies.liftmap import build_map, map_specs, provenance
 
     p_list = _list("--pressures", pressures, "pressure")
     h_list = _list("--gaps", gaps, "length")
     _range("--gaps", gaps, h_list, MAX_GAP, "5 mm")
     _range("--pressures", pressures, p_list, MAX_SUPPLY, "100 kPa")
-    limit = _quantity("--timeout", timeout, "time")
+    limit = positive_quantity("--timeout", timeout, "time")
     geom, tube = _geometry(design)
     _checks(kind, level, jobs, tube.pressure, p_list)
     _guard_check(kind, guard)
@@ -250,7 +241,8 @@ def map_cmd(
         + ([f"--out {shlex.quote(str(out_path))}"] if out_path else []))
     settings = {"timeout_s": limit, "degree": degree,
                 "criteria": asdict(specs[0].criteria(Criteria())),
-                "solver_settings": "cushion.md B2 (podsim.cfd.foam.write_solution/_schemes)"}
+                "solver_settings": "cushion.md B2 "
+                    "(podsim.cfd.openfoam.foam.write_solution/_schemes)"}
     report = build_map(kind, specs, results, degree=degree,
                        provenance=provenance(command, specs, results, settings))
     doc = report.to_dict()
@@ -291,7 +283,7 @@ def _print_map(report: Any) -> None:
 
 
 def _mount_shapes() -> None:
-    from podsim.cfd.shapes_cli import shapes
+    from podsim.cli.cfd_shapes import shapes
 
     app.command("shapes")(_friendly(shapes))
 

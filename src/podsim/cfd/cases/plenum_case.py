@@ -16,7 +16,7 @@ inlet opening and the vertical walls carry no lift; viscous stresses on horizont
 sideways). ``ground_force`` (the guideway reaction) is reported as a check; it differs by the
 inlet's momentum and pressure flux.
 
-Shared solver set-up, boundary conditions and helpers: :mod:`podsim.cfd.axisym`.
+Shared solver set-up, boundary conditions and helpers: :mod:`podsim.cfd.cases.axisym`.
 """
 
 from __future__ import annotations
@@ -30,8 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from podsim.cfd import foam
-from podsim.cfd.axisym import (
+from podsim.cfd.cases.axisym import (
     ANGLE,
     R_GAS,
     _Axisym,
@@ -40,9 +39,10 @@ from podsim.cfd.axisym import (
     _common_files,
     _write_mesh,
 )
-from podsim.cfd.blocks import BlockGrid, scaled
-from podsim.cfd.runner import Criteria, Outputs
-from podsim.constants import GAMMA_AIR
+from podsim.cfd.cases.blocks import BlockGrid, scaled
+from podsim.cfd.openfoam import foam
+from podsim.cfd.openfoam.runner import Criteria, Outputs
+from podsim.core.constants import GAMMA_AIR
 from podsim.forces.gas import Ambient
 
 _PLENUM_PATCHES = {
@@ -295,7 +295,7 @@ class PlenumCase(_Axisym):
     def _initialise_from_coarse(self, case_dir: Path, timeout: float) -> None:
         from scipy.spatial import cKDTree
 
-        from podsim.cfd.runner import run_case
+        from podsim.cfd.openfoam.runner import run_case
 
         if not 1 <= self.init_level < self.level:
             raise ValueError(f"init_level must be in 1..{self.level - 1}, got {self.init_level}")

@@ -29,9 +29,9 @@ from typing import Any
 
 from scipy.optimize import brentq
 
-from podsim.cfd.reynolds import FilmGrid, Orifice, ReynoldsResult, solve_fed, solve_film
-from podsim.cfd.shapes import SHAPES, make_shape, shape_names
-from podsim.errors import DesignError, Problem
+from podsim.core.errors import DesignError, Problem
+from podsim.film.reynolds import FilmGrid, Orifice, ReynoldsResult, solve_fed, solve_film
+from podsim.film.shapes import SHAPES, make_shape, shape_names
 from podsim.forces.gas import Ambient
 from podsim.forces.plenum import PlenumCushion
 
@@ -233,13 +233,14 @@ def openfoam_validation(*, square_meshes: tuple[tuple[int, int, int], ...] = SQU
                         wedge_levels: tuple[int, ...] = (1, 2, 3), jobs: int = 2,
                         cache_dir: Any = None, timeout: float = 3600.0,
                         progress: bool = False) -> dict[str, Any]:
-    """OpenFOAM at the validation point: circle wedge (:class:`podsim.cfd.axisym.ThinFilmCase`,
+    """OpenFOAM at the validation point: circle wedge
+    (:class:`podsim.cfd.cases.axisym.ThinFilmCase`,
     ``wedge_levels``, 50 x 4 cells doubled per level) and square eighth
-    (:class:`podsim.cfd.box3d.SquareFilmCase`, ``square_meshes``), with grid convergence
+    (:class:`podsim.cfd.cases.box3d.SquareFilmCase`, ``square_meshes``), with grid convergence
     (:func:`richardson`) and the Reynolds values on a fine grid (600 cells) for comparison."""
-    from podsim.cfd.axisym import ThinFilmCase
-    from podsim.cfd.box3d import SquareFilmCase
-    from podsim.cfd.runner import Criteria, run_cases
+    from podsim.cfd.cases.axisym import ThinFilmCase
+    from podsim.cfd.cases.box3d import SquareFilmCase
+    from podsim.cfd.openfoam.runner import Criteria, run_cases
 
     pt = validation_point()
     base: dict[str, Any] = {"p_supply": pt.pressure, "gap": pt.gap,

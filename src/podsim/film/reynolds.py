@@ -46,9 +46,9 @@ from numpy.typing import NDArray
 from scipy.optimize import brentq
 from scipy.sparse.linalg import spsolve
 
-from podsim.cfd.shapes import Shape, cell_area_fraction, segment_crossing
-from podsim.constants import R_AIR
-from podsim.errors import DesignError, Problem
+from podsim.core.constants import R_AIR
+from podsim.core.errors import DesignError, Problem
+from podsim.film.shapes import Shape, cell_area_fraction, segment_crossing
 from podsim.forces.gas import Ambient, orifice_mass_flow
 
 FloatArray = NDArray[np.float64]
@@ -348,7 +348,7 @@ class _Film:
                 t *= 0.5
             g = trial
         else:
-            from podsim.errors import SolverError
+            from podsim.core.errors import SolverError
 
             raise SolverError(f"Reynolds film: Newton did not converge (residual {norm:.3g})")
         self.last = g

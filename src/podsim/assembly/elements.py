@@ -13,11 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from podsim.design.build import PadModel, ambient, circuit, halbach, pad_model
+from podsim.assembly.build import PadModel, ambient, circuit, halbach, pad_model, pad_problem
+from podsim.assembly.massprops import MassProperties, mass_properties
+from podsim.core.errors import DesignError
 from podsim.design.schema import Design
 from podsim.forces.gas import Ambient
 from podsim.forces.inductrack import Circuit, HalbachArray
-from podsim.massprops import MassProperties, mass_properties
 
 
 @dataclass(frozen=True)
@@ -63,7 +64,12 @@ class Elements:
 def elements(design: Design) -> Elements:
     mp = mass_properties(design)
     cx, cy = float(mp.cg[0]), float(mp.cg[1])
-    models = {name: pad_model(pad, design.tube) for name, pad in design.pads.items()}
+    models = {}
+    for name, pad in design.pads.items():
+        try:
+            models[name] = pad_model(pad, design.tube)
+        except (ValueError, ArithmeticError) as exc:  # a table at another pressure, a bad fit
+            raise DesignError(pad_problem(name, pad, exc)) from None
     cushions = [
         CushionElement(
             name=c.name,

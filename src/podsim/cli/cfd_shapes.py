@@ -1,7 +1,7 @@
 """``podsim cfd shapes``: the cushion shape study from the command line (issue 6).
 
 One typer-compatible function, :func:`shapes`, mounted by the main CLI. Also runnable alone:
-``python -m podsim.cfd.shapes_cli --help``.
+``python -m podsim.cli.cfd_shapes --help``.
 """
 
 from __future__ import annotations
@@ -16,8 +16,9 @@ from typing import Annotated, Any
 
 import typer
 
-from podsim.errors import DesignError, Problem
-from podsim.jsonsafe import plain
+from podsim.core.errors import DesignError, Problem
+from podsim.core.jsonsafe import plain
+from podsim.core.provenance import git_revision
 
 #: The command that regenerates the shipped ``data/shapes.json`` (run from the repo root).
 REGENERATE = (
@@ -27,24 +28,9 @@ REGENERATE = (
 
 def _quantity(option: str, value: str | None, kind: str) -> float | None:
     """A positive quantity from an option, or None when the option was not given."""
-    from podsim.cfd.cli import _quantity as positive
+    from podsim.cli.common import positive_quantity as positive
 
     return None if value is None else positive(option, value, kind)
-
-
-def _git() -> str:
-    """``<commit>[-dirty]`` of the source tree, or "unknown" (no git, not a checkout)."""
-    import subprocess
-
-    here = Path(__file__).resolve().parent
-    try:
-        rev = subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"],
-                             capture_output=True, text=True, timeout=10, check=True).stdout
-        dirty = subprocess.run(["git", "-C", str(here), "status", "--porcelain", "--", "."],
-                               capture_output=True, text=True, timeout=10, check=True).stdout
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    return rev.strip() + ("-dirty" if dirty.strip() else "")
 
 
 def _own_args(argv: list[str]) -> list[str]:
@@ -117,17 +103,17 @@ def shapes(
 ) -> None:
     """Ten cushion shapes of equal pad area at the same pressure and gap; lift per shape.
 
-    The Reynolds film solver (podsim.cfd.reynolds) at the design point of the industrial pod
+    The Reynolds film solver (podsim.film.reynolds) at the design point of the industrial pod
     and at the low-Mach validation point of cushion.md A4; the plenum-network ROM per shape at
     the design point. Sorted by lift, ratios to the circle.
     """
-    from podsim import __version__
-    from podsim.cfd.shapestudy import (
+    from podsim.cfd.studies.shapestudy import (
         design_point,
         openfoam_validation,
         run_study,
         validation_point,
     )
+    from podsim.core.provenance import podsim_version
 
     if point not in ("design", "validation", "both"):
         raise DesignError(Problem("--point", point, "must be design, validation or both"))
@@ -142,7 +128,7 @@ def shapes(
         points.append(validation_point(cells))
     result: dict[str, Any] = {"studies": {pt.name: run_study(pt, jobs=jobs) for pt in points}}
     if openfoam:
-        from podsim.cfd.foam import foam_version, have_openfoam
+        from podsim.cfd.openfoam.foam import foam_version, have_openfoam
 
         if not have_openfoam():
             raise DesignError(Problem("--openfoam", True, "OpenFOAM (blockMesh) is not installed"))
@@ -152,16 +138,17 @@ def shapes(
         "method": "2-D steady compressible Reynolds equation, cell-centred finite volumes on a "
                   "Cartesian grid with cut-cell boundary distances (Gibou et al. 2002), "
                   "scipy.sparse direct solves, Newton for the choked exit, brentq for the "
-                  "orifice balance (podsim.cfd.reynolds); plenum network per shape "
-                  "(podsim.cfd.shapestudy.plenum_lift); OpenFOAM rhoSimpleFoam checks "
-                  "(podsim.cfd.axisym.ThinFilmCase, podsim.cfd.box3d.SquareFilmCase)",
+                  "orifice balance (podsim.film.reynolds); plenum network per shape "
+                  "(podsim.cfd.studies.shapestudy.plenum_lift); OpenFOAM rhoSimpleFoam checks "
+                  "(podsim.cfd.cases.axisym.ThinFilmCase, podsim.cfd.cases.box3d.SquareFilmCase)",
         "grid": f"{cells} cells across the diameter of the equal-area circle",
         "settings": {
             "reynolds": "boundary 'cut' (theta >= 1e-3), Newton to a flux residual of 1e-11 "
                         "of the recess-edge G difference, brentq xtol 1e-9 p_s; design point "
                         "with first-order slip and the choked-exit closure, validation point "
                         "no slip (closure inactive: unchoked)",
-            "openfoam": "cushion.md B2 settings via podsim.cfd.foam (rhoSimpleFoam laminar, "
+            "openfoam": "cushion.md B2 settings via podsim.cfd.openfoam.foam (rhoSimpleFoam "
+                "laminar, "
                         "perfect gas, transonic yes, PBiCGStab/DILU, consistent SIMPLE, "
                         "relaxation U/h 0.7); residualControl 1e-10, at most 4000 iterations; "
                         "runner criteria: residuals 1e-5, mass balance 1 %, lift settled "
@@ -169,8 +156,8 @@ def shapes(
                         "with 2 non-orthogonal correctors, radial grading 8, initial field "
                         "from the Reynolds solution",
         },
-        "podsim_version": __version__,
-        "git": _git(),
+        "podsim_version": podsim_version(),
+        "git": git_revision(short=True, mark_dirty=True),
         "argv": shlex.join(sys.argv),
         "python": platform.python_version(),
         "command": "podsim cfd shapes " + shlex.join(_own_args(sys.argv[1:])),

@@ -1,6 +1,7 @@
 """Lift map of a circular cushion over supply pressure x gap from OpenFOAM (MODEL.md §3b/3c).
 
-Pipeline: :func:`map_specs` (one axisymmetric case per grid point) -> :func:`podsim.cfd.runner.
+Pipeline: :func:`map_specs` (one axisymmetric case per grid point) ->
+:func:`podsim.cfd.openfoam.runner.
 run_cases` -> :func:`build_map` (table of every point with its status, the fit of the
 converged points with :meth:`podsim.forces.cushion_map.CushionMap.fit`, the point-by-point
 comparison with the reduced-order model, the stiffness check) -> JSON (:func:`write_map`).
@@ -13,22 +14,21 @@ k = -dF/dh. Only points with status ``converged`` enter the fit or any compariso
 from __future__ import annotations
 
 import datetime as _dt
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from podsim.cfd.axisym import ThinFilmCase
-from podsim.cfd.plenum_case import PlenumCase
-from podsim.cfd.runner import CaseResult, CaseSpec
+from podsim.cfd.cases.axisym import ThinFilmCase
+from podsim.cfd.cases.plenum_case import PlenumCase
+from podsim.cfd.openfoam.runner import CaseResult, CaseSpec
+from podsim.core.jsonsafe import write_atomic
+from podsim.core.provenance import git_revision, podsim_version
 from podsim.forces.cushion_map import CushionMap
 from podsim.forces.gas import Ambient
-from podsim.jsonsafe import write_atomic
 
 #: Default grid: the industrial pod's supply at trim is 9.58 kPa and its cushion gaps at
 #: equilibrium 0.74-1.24 mm; 6-14 kPa x 0.5-1.5 mm brackets both with a margin on each side
@@ -36,20 +36,15 @@ from podsim.jsonsafe import write_atomic
 PRESSURES = (6e3, 8e3, 10e3, 12e3, 14e3)
 GAPS = (0.5e-3, 0.7e-3, 0.9e-3, 1.1e-3, 1.3e-3, 1.5e-3)
 KINDS = ("plenum", "film")
-SHIPPED = {"cfd-circle": "circle_map.json", "cfd-film": "film_map.json"}
 
 __all__ = [
     "GAPS",
     "KINDS",
     "PRESSURES",
-    "SHIPPED",
     "MapReport",
     "build_map",
     "map_specs",
     "rom_model",
-    "shipped_document",
-    "shipped_map",
-    "shipped_table",
     "stiffness_check",
     "write_map",
 ]
@@ -315,13 +310,6 @@ def stiffness_check(
 def provenance(command: str, specs: Sequence[CaseSpec], results: Sequence[CaseResult],
                settings: dict[str, Any]) -> dict[str, Any]:
     """Where the numbers come from: versions, mesh, settings, date, command, status counts."""
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        podsim_version = version("podsim")
-    except PackageNotFoundError:  # run from a source tree without installing
-        podsim_version = _pyproject_version()
-
     counts: dict[str, int] = {}
     for r in results:
         counts[r.status] = counts.get(r.status, 0) + 1
@@ -329,7 +317,7 @@ def provenance(command: str, specs: Sequence[CaseSpec], results: Sequence[CaseRe
     cells = next((r.extra.get("cells") for r in results if r.extra.get("cells")), None)
     return {
         "openfoam_version": next((r.openfoam_version for r in results), "unknown"),
-        "podsim_version": podsim_version,
+        "podsim_version": podsim_version(),
         "date": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
         "command": command,
         "case": type(first).__name__ if first else None,
@@ -338,58 +326,10 @@ def provenance(command: str, specs: Sequence[CaseSpec], results: Sequence[CaseRe
         "settings": settings,
         "status_counts": counts,
         "wall_time_cases_s": round(sum(r.wall_time for r in results), 1),
-        "git_commit": _git_commit(),
+        "git_commit": git_revision(),
     }
-
-
-def _pyproject_version() -> str:
-    import tomllib
-
-    path = Path(__file__).resolve().parents[3] / "pyproject.toml"
-    try:
-        return str(tomllib.loads(path.read_text())["project"]["version"])
-    except (OSError, KeyError, ValueError):
-        return "unknown"
-
-
-def _git_commit() -> str:
-    """HEAD of the podsim checkout the map was made from ("unknown" outside a checkout)."""
-    import subprocess
-
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                             cwd=Path(__file__).parent, timeout=10, check=False)
-    except (OSError, subprocess.TimeoutExpired):
-        return "unknown"
-    return out.stdout.strip() or "unknown"
 
 
 def write_map(report: MapReport, path: Path) -> Path:
     """Write the report as JSON atomically (a temporary file renamed into place)."""
     return write_atomic(path, report.to_dict())
-
-
-def shipped_document(name: str = "cfd-circle") -> dict[str, Any]:
-    """The shipped JSON document ``name`` (a key of :data:`SHIPPED`)."""
-    if name not in SHIPPED:
-        raise ValueError(f"unknown shipped map {name!r}; available: {sorted(SHIPPED)}")
-    text = resources.files("podsim.cfd").joinpath("data", SHIPPED[name]).read_text()
-    doc: dict[str, Any] = json.loads(text)
-    return doc
-
-
-def shipped_table(name: str = "cfd-circle") -> dict[str, Any]:
-    """The converged points of a shipped map as a :meth:`CushionMap.to_dict` table
-    (``kind``, ``ambient_pressure``, ``degree`` as shipped, ``p_supply``, ``gap``, ``lift``,
-    ``mass_flow``)."""
-    doc = shipped_document(name)
-    if not doc.get("fit"):
-        raise ValueError(f"shipped map {name!r} has no fit (too few converged points)")
-    table: dict[str, Any] = doc["fit"]["table"]
-    return table
-
-
-def shipped_map(name: str = "cfd-circle", degree: int | None = None) -> CushionMap:
-    """The fitted model of a shipped map (refitted from its table, deterministic)."""
-    table = shipped_table(name)
-    return CushionMap.from_dict({**table, "degree": degree or table["degree"]})

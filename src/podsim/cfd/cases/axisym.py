@@ -1,10 +1,11 @@
 """Axisymmetric 5-degree wedge cases of circular cushions (MODEL.md §3c, cushion.md B2).
 
 Two cases, one solver set-up (rhoSimpleFoam, laminar, perfect gas, ``transonic yes``,
-PBiCGStab/DILU; :mod:`podsim.cfd.foam`). Coordinates: x = radius r, y = height above the
+PBiCGStab/DILU; :mod:`podsim.cfd.openfoam.foam`). Coordinates: x = radius r, y = height above the
 guideway (the ground is y = 0), wedge about the y axis. Pressures absolute [Pa].
 
-:class:`~podsim.cfd.plenum_case.PlenumCase` (module :mod:`podsim.cfd.plenum_case`) -- the paper's
+:class:`~podsim.cfd.cases.plenum_case.PlenumCase` (module :mod:`podsim.cfd.cases.plenum_case`) --
+the paper's
 plenum cushion, built on the shared pieces here.
 
 :class:`ThinFilmCase` -- the centrally fed radial film of cushion.md B2 (recess r0 held at
@@ -28,10 +29,10 @@ from typing import Any
 
 import numpy as np
 
-from podsim.cfd import foam
-from podsim.cfd.blocks import BlockGrid, revolution_factor, scaled
-from podsim.cfd.runner import CaseSpec, Outputs
-from podsim.constants import GAMMA_AIR
+from podsim.cfd.cases.blocks import BlockGrid, revolution_factor, scaled
+from podsim.cfd.openfoam import foam
+from podsim.cfd.openfoam.runner import CaseSpec, Outputs
+from podsim.core.constants import GAMMA_AIR
 from podsim.forces.gas import Ambient
 
 R_GAS = 8314.47 / foam.AIR_MOL_WEIGHT  # OpenFOAM's R for the thermo file [J/(kg K)]
