@@ -16,9 +16,11 @@ $(BIN)/.installed: pyproject.toml
 study: $(BIN)/.installed
 	$(BIN)/podsim study --out $(OUT)
 
+# ruff, mypy and the import contracts of pyproject.toml (lint-imports: one-way layers, no cycles).
 lint: $(BIN)/.installed
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/mypy
+	$(BIN)/lint-imports
 
 # System packages the tests use: OpenFOAM (Debian's `openfoam`) for the CFD tests and Chromium
 # (Debian's `chromium`) to open the HTML report in a headless browser. The missing ones are

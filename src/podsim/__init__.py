@@ -35,7 +35,7 @@ _API: dict[str, tuple[str, str | None]] = {
     "validate": ("podsim.api", "validate"),
     "size": ("podsim.api", "size"),
     "explicit": ("podsim.api", "explicit"),
-    "sizing_report": ("podsim.sizing", "report"),
+    "sizing_report": ("podsim.api", "sizing_report"),
     "solve_equilibrium": ("podsim.api", "solve_equilibrium"),
     "linear_model": ("podsim.api", "linear_model"),
     "nonlinear_model": ("podsim.api", "nonlinear_model"),

@@ -30,6 +30,7 @@ if TYPE_CHECKING:
 
     from podsim.analysis.maneuvers import Profile
     from podsim.analysis.modal import ModalResult
+    from podsim.sizing import SizingReport
     from podsim.models.linear import LinearModel
     from podsim.models.nonlinear import NonlinearModel
     from podsim.verify.compare import Verification
@@ -137,6 +138,41 @@ def size(design: DesignLike) -> Design:
     26000
     """
     return explicit(design)[0]
+
+
+def sizing_report(design: DesignLike) -> SizingReport:
+    """The preliminary-sizing numbers (MODEL.md §5): supply and pad pressures, air mass flow
+    against Hyperloop Alpha's budget, magnet arrays and EDS share, transition speed, tube fit.
+
+    Parameters
+    ----------
+    design : str, path, Intent or Design
+        An intent is sized first, and the report then also says how many cushions of its pad
+        Alpha's supply pressure would need.
+
+    Returns
+    -------
+    SizingReport
+        ``rows`` (key, label, value, unit) and ``warnings``.
+
+    Raises
+    ------
+    TypeError
+        When ``design`` is none of the accepted kinds.
+    DesignError
+        When the file is invalid or the intent cannot be sized.
+
+    Examples
+    --------
+    >>> import podsim
+    >>> rows = {r.key: r for r in podsim.sizing_report("industrial-pod").rows}
+    >>> rows["cushion_count"].value, rows["fits_tube"].value
+    (20, True)
+    """
+    from podsim.sizing import report
+
+    explicit_design, intent = explicit(design)
+    return report(explicit_design, intent)
 
 
 def validate(design: DesignLike) -> Design | Intent:
