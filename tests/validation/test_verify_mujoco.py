@@ -15,6 +15,7 @@ from presets import CASES, equilibrium
 
 from podsim.analysis.modal import modes
 from podsim.core.constants import G0
+from podsim.core.linalg import mac, pair_modes
 from podsim.equilibrium import Equilibrium
 from podsim.models.views import build
 from podsim.verify.pod import describe
@@ -27,8 +28,6 @@ from podsim.verify.compare import (
     MAC_MIN,
     RESPONSE_TOL,
     direct_response,
-    mac,
-    pair_modes,
     response_agreement,
 )
 

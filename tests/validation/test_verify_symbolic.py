@@ -13,6 +13,7 @@ import pytest
 from presets import CASES, equilibrium
 
 from podsim.analysis.modal import modes
+from podsim.core.linalg import pair_modes, undamped_modes
 from podsim.equilibrium import Equilibrium
 from podsim.models.views import build
 from podsim.verify.pod import describe
@@ -20,7 +21,7 @@ from podsim.verify.pod import describe
 sympy = pytest.importorskip("sympy", reason="sympy is the 'verify' extra (podsim[verify])")
 
 from podsim.verify import symbolic  # noqa: E402  (needs sympy)
-from podsim.verify.compare import FREQ_TOL_SYMBOLIC, MAC_MIN, pair_modes, undamped_modes  # noqa: E402
+from podsim.verify.compare import FREQ_TOL_SYMBOLIC, MAC_MIN  # noqa: E402
 
 
 def zero(matrix: object) -> bool:
@@ -127,8 +128,9 @@ def test_design_frequencies_and_shapes(case: tuple[Equilibrium, str, tuple[np.nd
     eq, view, (m, _, k, _) = case
     ours_model = build(eq, view, geometric=True)
     ours = modes(ours_model)
-    f_s, shapes = undamped_modes(m, k)
-    pair, macs = pair_modes(ours.vectors, shapes, ours_model.M)
+    sym = undamped_modes(m, k)
+    f_s = sym.frequencies_hz
+    pair, macs = pair_modes(ours.vectors, sym.shapes, ours_model.M)
     for mode, j, mac_value in zip(ours.modes, pair, macs, strict=True):
         assert mac_value >= MAC_MIN
         assert mac_value >= 1 - 1e-9  # what round-off allows

@@ -1,7 +1,8 @@
 """Modal analysis of a linear model (MODEL.md §8).
 
-Undamped: the generalised symmetric eigenproblem ``K phi = omega^2 M phi`` (scipy ``eigh``),
-frequencies ascending; modes with ``omega^2 <= RIGID_TOL * max(omega^2)`` are rigid. Shapes
+Undamped: the generalised symmetric eigenproblem ``K phi = omega^2 M phi``
+(:func:`podsim.core.linalg.undamped_modes`), frequencies ascending; modes with
+``omega^2 <= RIGID_TOL * max(omega^2)`` are rigid (:data:`podsim.core.linalg.RIGID_TOL`). Shapes
 are normalised so that the component of largest magnitude is +1 (the paper's convention; the
 components mix metres and radians, so the energy fractions below are the unit-free way to tell
 modes apart). For a mode that moves the main body in heave z and pitch theta, the node is the
@@ -9,9 +10,10 @@ body station with no vertical motion, ``z - x theta = 0``, so ``x_node = z / the
 body's CG (positive ahead); heave and pitch are in the *same sense* when their shape components
 have the same sign (body up while the nose goes down: node ahead of the CG), else *opposite*.
 
-Damped: the eigenvalues ``lambda`` of the first-order form ``[[0, I], [-M^-1 K, -M^-1 C]]``,
-matched one to one to the undamped modes by the mass-weighted modal assurance criterion of
-their displacement parts (Hungarian assignment), give ``f_n = |lambda| / 2 pi``,
+Damped: the eigenvalues ``lambda`` of the first-order form ``[[0, I], [-M^-1 K, -M^-1 C]]``
+(:func:`podsim.core.linalg.damped_modes`), matched one to one to the undamped modes by the
+mass-weighted modal assurance criterion of their displacement parts
+(:func:`podsim.core.linalg.pair_modes`, Hungarian assignment), give ``f_n = |lambda| / 2 pi``,
 ``f_d = Im(lambda) / 2 pi`` and ``zeta = -Re(lambda) / |lambda|`` (negative: the mode grows).
 """
 
@@ -22,13 +24,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.linalg import eig, eigh
-from scipy.optimize import linear_sum_assignment
 
+from podsim.core import linalg
 from podsim.core.jsonsafe import plain
 from podsim.models.linear import LinearModel
 
-RIGID_TOL = 1e-9
 #: A mode is described as "pure" when one DOF holds at least this share of its kinetic energy.
 PURE_SHARE = 0.95
 #: Heave and pitch each need this share of the energy for a node and sense to be reported.
@@ -93,45 +93,24 @@ class ModalResult:
 
 
 def undamped(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
-    """omega^2 [rad^2/s^2] ascending and the shapes (columns), largest component +1."""
-    w2, vecs = eigh(model.K, model.M)
-    top = max(float(np.max(np.abs(w2))), 1e-300)
-    w2 = np.where(np.abs(w2) <= RIGID_TOL * top, 0.0, w2)
-    for j in range(vecs.shape[1]):
-        k = int(np.argmax(np.abs(vecs[:, j])))
-        vecs[:, j] = vecs[:, j] / vecs[k, j]
-    vecs[np.abs(vecs) < 1e-12] = 0.0  # round-off in freedoms a mode does not move
-    return w2, vecs
+    """omega^2 [rad^2/s^2] ascending (rigid ones 0) and the shapes (columns), largest
+    component +1 (:func:`podsim.core.linalg.undamped_modes`)."""
+    sol = linalg.undamped_modes(model.M, model.K)
+    return sol.omega2, sol.shapes
 
 
 def damped(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
-    """State-space eigenvalues and the displacement parts of their eigenvectors."""
-    n = model.size
-    minv = np.linalg.inv(model.M)
-    a = np.block([[np.zeros((n, n)), np.eye(n)], [-minv @ model.K, -minv @ model.C]])
-    lam, vec = eig(a)
-    return lam, vec[:n, :]
-
-
-def _mac(phi: np.ndarray, psi: np.ndarray, m: np.ndarray) -> float:
-    num = abs(np.conj(phi) @ m @ psi) ** 2
-    den = float(np.real(np.conj(phi) @ m @ phi) * np.real(np.conj(psi) @ m @ psi))
-    return float(num / den) if den > 0 else 0.0
+    """State-space eigenvalues (one per conjugate pair, real ones all) and the displacement
+    parts of their eigenvectors (:func:`podsim.core.linalg.damped_modes`)."""
+    return linalg.damped_modes(model.M, model.C, model.K)
 
 
 def _match(model: LinearModel, vecs: np.ndarray) -> list[tuple[complex, float]]:
     """For each undamped mode, the damped eigenvalue (one per pair) and the MAC of the match."""
     lam, psi = damped(model)
-    scale = max(float(np.max(np.abs(lam))), 1e-300)
-    keep = [i for i in range(lam.size) if lam[i].imag > 1e-9 * scale
-            or abs(lam[i].imag) <= 1e-9 * scale]
-    mac = np.array([[_mac(vecs[:, j], psi[:, i], model.M) for i in keep]
-                    for j in range(vecs.shape[1])])
-    rows, cols = linear_sum_assignment(-mac)
-    out: list[tuple[complex, float]] = [(0j, 0.0)] * vecs.shape[1]
-    for r, c in zip(rows, cols, strict=True):
-        out[r] = (complex(lam[keep[c]]), float(mac[r, c]))
-    return out
+    order, macs = linalg.pair_modes(vecs, psi, model.M)
+    return [(complex(lam[i]), float(mac)) if i >= 0 else (0j, 0.0)
+            for i, mac in zip(order, macs, strict=True)]
 
 
 def _word(label: str) -> str:

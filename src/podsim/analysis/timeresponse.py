@@ -32,6 +32,7 @@ import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
 from podsim.analysis.maneuvers import Profile
+from podsim.core import linalg
 from podsim.core.errors import DesignError, Problem, SolverError
 from podsim.models.linear import LinearModel
 from podsim.models.nonlinear import NonlinearModel, NonlinearSystem
@@ -46,12 +47,9 @@ class StateSpace:
 
     @classmethod
     def from_model(cls, model: LinearModel) -> StateSpace:
-        n = model.size
-        m_inv_k = np.linalg.solve(model.M, model.K)
-        m_inv_c = np.linalg.solve(model.M, model.C)
-        a = np.block([[np.zeros((n, n)), np.eye(n)], [-m_inv_k, -m_inv_c]])
-        b = np.concatenate([np.zeros(n), np.linalg.solve(model.M, model.b)])
-        return cls(a, b)
+        """A and B of ``model`` (:func:`podsim.core.linalg.state_matrix`, ``state_input``)."""
+        return cls(linalg.state_matrix(model.M, model.C, model.K),
+                   linalg.state_input(model.M, model.b))
 
     @property
     def jacobian(self) -> np.ndarray:

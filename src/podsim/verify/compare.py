@@ -16,10 +16,12 @@ and the mass-weighted modal assurance criterion against our shape,
 ``MAC = (phi^T M psi)^2 / ((phi^T M phi)(psi^T M psi))`` with our M (the components mix
 metres and radians; weighting by M makes the MAC unit-free). Modes are paired by the
 assignment that maximises the total MAC (Hungarian), so close modes cannot be swapped by a
-small frequency error. Also: the largest entry-wise difference of each engine's M, C, K, b
-relative to the largest entry of ours, MuJoCo's view of podsim's trim, and (optional) the
-time response to the constant-acceleration maneuver against a direct ``solve_ivp`` of our
-matrices.
+small frequency error. The eigen-solutions, the rigid-mode test, the MAC and the pairing are
+:mod:`podsim.core.linalg`'s, the same numerics as :mod:`podsim.analysis.modal` (the engines
+build their own matrices; they share only how matrices are solved). Also: the largest
+entry-wise difference of each engine's M, C, K, b relative to the largest entry of ours,
+MuJoCo's view of podsim's trim, and (optional) the time response to the constant-acceleration
+maneuver against a direct ``solve_ivp`` of our matrices.
 """
 
 from __future__ import annotations
@@ -32,9 +34,9 @@ from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import linear_sum_assignment
 
 from podsim.analysis.maneuvers import Profile
+from podsim.core import linalg
 from podsim.core.jsonsafe import plain
 from podsim.core.provenance import podsim_version
 from podsim.design.schema import Design
@@ -131,35 +133,6 @@ class Verification:
                       "versions": self.versions, "settings": self.settings})
 
 
-def mac(phi: np.ndarray, psi: np.ndarray, weight: np.ndarray) -> float:
-    """Mass-weighted modal assurance criterion of two real shapes."""
-    num = float(phi @ weight @ psi) ** 2
-    den = float(phi @ weight @ phi) * float(psi @ weight @ psi)
-    return num / den if den > 0 else 0.0
-
-
-def pair_modes(ours: np.ndarray, other: np.ndarray, weight: np.ndarray
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """For each of our modes (columns), the other engine's mode and the MAC of the pair."""
-    n = ours.shape[1]
-    table = np.array([[mac(ours[:, i], other[:, j], weight) for j in range(n)]
-                      for i in range(n)])
-    rows, cols = linear_sum_assignment(-table)
-    order = np.empty(n, dtype=int)
-    order[rows] = cols
-    return order, table[np.arange(n), order]
-
-
-def undamped_modes(m: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Frequencies [Hz] and shapes of a symmetric pair (the symbolic model's)."""
-    from scipy.linalg import eigh
-
-    w2, vecs = eigh(k, m)
-    top = float(np.max(np.abs(w2)))
-    w2 = np.where(np.abs(w2) <= 1e-9 * top, 0.0, w2)
-    return np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi), vecs
-
-
 def _rel(a: np.ndarray, b: np.ndarray) -> float:
     scale = float(np.max(np.abs(b)))
     return float(np.max(np.abs(a - b)) / scale) if scale > 0 else float(np.max(np.abs(a)))
@@ -215,8 +188,9 @@ def verify(design: Design | Equilibrium, view: str = "3dof", *, static_loads: bo
     mj = mujoco_model.modes(pod)
     sym_model = symbolic.for_design(desc, static_loads=static_loads)
     m_s, c_s, k_s, b_s = sym_model.evaluate()
-    f_s, shapes_s = undamped_modes(m_s, k_s)
-    rows = _rows(ours, ours_modes, mj.frequencies_hz, mj.shapes, mj.rigid, f_s, shapes_s)
+    sym_modes = linalg.undamped_modes(m_s, k_s)
+    rows = _rows(ours, ours_modes, mj.frequencies_hz, mj.shapes, mj.rigid,
+                 sym_modes.frequencies_hz, sym_modes.shapes)
     lin = mj.linearised
     mj_b = _mujoco_b(pod)
     matrices = {"mujoco": {"M": _rel(lin.M, ours.M), "C": _rel(lin.C, ours.C),
@@ -248,8 +222,8 @@ def verify(design: Design | Equilibrium, view: str = "3dof", *, static_loads: bo
 def _rows(ours: LinearModel, ours_modes: Any, f_mj: np.ndarray, shapes_mj: np.ndarray,
           rigid_mj: np.ndarray, f_s: np.ndarray, shapes_s: np.ndarray) -> list[ModeRow]:
     vecs = ours_modes.vectors
-    pair_mj, mac_mj = pair_modes(vecs, shapes_mj, ours.M)
-    pair_s, mac_s = pair_modes(vecs, shapes_s, ours.M)
+    pair_mj, mac_mj = linalg.pair_modes(vecs, shapes_mj, ours.M)
+    pair_s, mac_s = linalg.pair_modes(vecs, shapes_s, ours.M)
     rows = []
     for i, mode in enumerate(ours_modes.modes):
         fm, fs = float(f_mj[pair_mj[i]]), float(f_s[pair_s[i]])
@@ -311,9 +285,8 @@ def direct_response(model: LinearModel, accel: Callable[[float], float], times: 
     strictly inside the segment, so that no step straddles a jump. Displacements at
     ``times`` (rows; the first time is the start)."""
     n = model.size
-    m_inv = np.linalg.inv(model.M)
-    a_mat = np.block([[np.zeros((n, n)), np.eye(n)], [-m_inv @ model.K, -m_inv @ model.C]])
-    b_vec = np.concatenate([np.zeros(n), m_inv @ model.b])
+    a_mat = linalg.state_matrix(model.M, model.C, model.K)
+    b_vec = linalg.state_input(model.M, model.b)
     edges = sorted({float(times[0]), float(times[-1]),
                     *[t for t in breakpoints if times[0] < t < times[-1]]})
     out = np.zeros((times.size, n))

@@ -47,16 +47,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.linalg import eig
 
+from podsim.core import linalg
 from podsim.core.constants import G0
 from podsim.core.errors import MissingDependency
 from podsim.verify.pod import BODY, BodySpec, ElementSpec, PodDescription
 
 #: [kg m^2] inertia of the modules' point masses in the 7-DOF model (slide joints only: unused).
 POINT_INERTIA = 1e-6
-#: Mode i is rigid when omega_i^2 <= RIGID_TOL * max omega^2 (as podsim.analysis.modal).
-RIGID_TOL = 1e-9
 
 _AXES = {"x": (1.0, 0.0, 0.0), "z": (0.0, 0.0, 1.0), "rx": (1.0, 0.0, 0.0),
          "ry": (0.0, 1.0, 0.0)}
@@ -142,9 +140,10 @@ class Linearised:
 
 @dataclass(frozen=True)
 class MujocoModes:
-    """Undamped modes of MuJoCo's linearisation: frequencies [Hz] ascending, shapes as columns
-    (largest component +1), rigid flags, and the asymmetry of MuJoCo's K (it is the Jacobian of
-    conservative forces at a balance point, so symmetric up to the difference error)."""
+    """Undamped modes of MuJoCo's linearisation: frequencies [Hz] ascending, ``omega2``
+    [rad^2/s^2] (0 for rigid modes), shapes as columns (largest component +1), rigid flags,
+    and the asymmetry of MuJoCo's K (it is the Jacobian of conservative forces at a balance
+    point, so symmetric up to the difference error)."""
 
     frequencies_hz: np.ndarray
     omega2: np.ndarray
@@ -426,23 +425,14 @@ def linearise(pod: MujocoPod) -> Linearised:
 
 
 def modes(pod: MujocoPod, lin: Linearised | None = None) -> MujocoModes:
-    """Undamped modes of MuJoCo's linearisation, ``K phi = omega^2 M phi`` (general solver,
-    since MuJoCo's K is symmetric only to its difference error)."""
+    """Undamped modes of MuJoCo's linearisation, ``K phi = omega^2 M phi``
+    (:func:`podsim.core.linalg.undamped_modes` with the general solver, since MuJoCo's K is
+    symmetric only to its difference error; the rigid-mode test and shape convention are
+    podsim's own)."""
     lin = lin or linearise(pod)
-    w2, vecs = eig(lin.K, lin.M)
-    w2 = np.real(w2)
-    vecs = np.real(vecs)
-    order = np.argsort(w2)
-    w2, vecs = w2[order], vecs[:, order]
-    top = float(np.max(np.abs(w2)))
-    rigid = np.abs(w2) <= RIGID_TOL * top
-    for j in range(vecs.shape[1]):
-        kmax = int(np.argmax(np.abs(vecs[:, j])))
-        vecs[:, j] /= vecs[kmax, j]
-    freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * math.pi)
-    freq[rigid] = 0.0
+    sol = linalg.undamped_modes(lin.M, lin.K, symmetric=False)
     asym = float(np.linalg.norm(lin.K - lin.K.T) / np.linalg.norm(lin.K))
-    return MujocoModes(freq, w2, vecs, rigid, asym, lin)
+    return MujocoModes(sol.frequencies_hz, sol.omega2, sol.shapes, sol.rigid, asym, lin)
 
 
 def static_residual(pod: MujocoPod) -> dict[str, dict[str, float]]:
