@@ -9,7 +9,7 @@ import pytest
 
 from podsim.cfd.studies.shapestudy import StudyPoint, plenum_lift, richardson, run_study
 from podsim.cli.cfd_shapes import shapes
-from podsim.core.errors import DesignError
+from podsim.core.errors import ArgumentError, DesignError
 from podsim.film.reynolds import FilmGrid, Orifice, solve_fed, solve_film
 from podsim.film.shapes import make_shape, shape_names
 from podsim.forces.gas import Ambient
@@ -106,8 +106,8 @@ def test_grid_area_fractions_second_order() -> None:
         (lambda: FilmGrid.build(make_shape("circle", AREA), 0.02, 50, boundary="x"), "boundary"),
     ],
 )
-def test_bad_geometry_is_design_error(call: object, field: str) -> None:
-    with pytest.raises(DesignError) as exc:
+def test_bad_geometry_is_argument_error(call: object, field: str) -> None:
+    with pytest.raises(ArgumentError) as exc:
         call()  # type: ignore[operator]
     problem = exc.value.problems[0]
     assert problem.field == field
@@ -129,7 +129,7 @@ def grid() -> FilmGrid:
 )
 def test_bad_film_input(grid: FilmGrid, kwargs: dict[str, float], field: str,
                         value: float) -> None:
-    with pytest.raises(DesignError) as exc:
+    with pytest.raises(ArgumentError) as exc:
         solve_film(grid, ambient=Ambient(1000.0), **kwargs)
     assert exc.value.problems[0].field == field
     assert exc.value.problems[0].value == value
@@ -137,11 +137,11 @@ def test_bad_film_input(grid: FilmGrid, kwargs: dict[str, float], field: str,
 
 
 def test_bad_fed_input(grid: FilmGrid) -> None:
-    with pytest.raises(DesignError, match="supply_pressure"):
+    with pytest.raises(ArgumentError, match="supply_pressure"):
         solve_fed(grid, gap=1e-3, supply_pressure=0.0, orifice=Orifice(0.01), ambient=Ambient())
-    with pytest.raises(DesignError, match=r"orifice\.diameter"):
+    with pytest.raises(ArgumentError, match=r"orifice\.diameter"):
         Orifice(-0.01)
-    with pytest.raises(DesignError, match=r"orifice\.discharge"):
+    with pytest.raises(ArgumentError, match=r"orifice\.discharge"):
         Orifice(0.01, 1.5)
 
 
@@ -149,7 +149,7 @@ def test_study_point_and_names() -> None:
     with pytest.raises(DesignError, match="pressure"):
         StudyPoint("x", AREA, -5.0, 1e-3, 100.0, 293.15, 0.02, "recess", False, True, 40)
     pt = StudyPoint("x", AREA, 3000.0, 5e-4, 1000.0, 293.15, 0.02, "recess", False, True, 40)
-    with pytest.raises(DesignError, match="unknown shape"):
+    with pytest.raises(ArgumentError, match="shape = 'blob': must be one of 'circle'"):
         run_study(pt, shapes=["circle", "blob"])
 
 

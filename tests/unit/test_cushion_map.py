@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from podsim.core.errors import ArgumentError
 from podsim.forces.cushion import PlenumCushion
 from podsim.forces.cushion_map import CushionMap
 from podsim.forces.gas import Ambient
@@ -105,7 +106,7 @@ def test_evaluate_fields() -> None:
     no_flow = CushionMap.fit(PS, HH, TABLE.lift, ambient_pressure=100.0, degree=2)
     assert np.all(np.isnan(no_flow.evaluate(12e3, 1e-3, AMB).mass_flow))
     assert np.all(np.isnan(no_flow.evaluate(12e3, 1e-3, AMB).damping))
-    with pytest.raises(ValueError, match=r"ambient\.pressure"):
+    with pytest.raises(ArgumentError, match=r"ambient\.pressure"):
         m.evaluate(12e3, 1e-3, Ambient(pressure=200.0))
 
 
@@ -139,36 +140,37 @@ def test_round_trip_refits_identically() -> None:
     np.testing.assert_array_equal(back.coefficients, m.coefficients)
     assert back.max_relative_error == m.max_relative_error
     assert back == m
-    with pytest.raises(ValueError, match="unknown key"):
+    with pytest.raises(ArgumentError, match="unknown key"):
         CushionMap.from_dict({**d, "colour": "red"})
-    with pytest.raises(ValueError, match="missing key"):
+    with pytest.raises(ArgumentError, match="missing key"):
         CushionMap.from_dict({k: v for k, v in d.items() if k != "lift"})
 
 
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"lift": -TABLE.lift}, "lift must be > 0 N"),
-        ({"gap": -HH}, "gap must be > 0 m"),
-        ({"p_supply": PS * 0 + 50.0}, "p_supply must be > ambient_pressure"),
-        ({"degree": 0}, "degree must be an integer >= 1"),
+        ({"lift": -TABLE.lift}, "lift = -[0-9.]+: must be > 0 N"),
+        ({"gap": -HH}, "gap = -[0-9.]+: must be > 0 m"),
+        ({"p_supply": PS * 0 + 50.0}, r"p_supply = 50.0: must be > ambient_pressure \(100 Pa\)"),
+        ({"degree": 0}, "degree = 0: must be an integer >= 1"),
         ({"degree": 8}, "needs at least 45 points"),
-        ({"mass_flow": -TABLE.mass_flow}, "mass_flow must be > 0"),
+        ({"mass_flow": -TABLE.mass_flow}, "mass_flow = -[0-9.]+: must be > 0 kg/s"),
     ],
 )
 def test_bad_tables_raise(kwargs: dict[str, object], match: str) -> None:
     args: dict[str, object] = {"p_supply": PS, "gap": HH, "lift": TABLE.lift, "degree": 2}
     args.update(kwargs)
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ArgumentError, match=match):
         CushionMap.fit(ambient_pressure=100.0, **args)  # type: ignore[arg-type]
 
 
 def test_degenerate_table_raises() -> None:
-    with pytest.raises(ValueError, match="p_supply must take at least two distinct values"):
+    with pytest.raises(ArgumentError,
+                       match=r"p_supply = 10000\.0: must take at least two distinct values"):
         CushionMap.fit(
             np.full(6, 1e4), np.linspace(5e-4, 1e-3, 6), np.ones(6), ambient_pressure=100.0
         )
-    with pytest.raises(ValueError, match="rank-deficient"):
+    with pytest.raises(ArgumentError, match="rank-deficient"):
         # Two supply pressures cannot carry a quadratic term in xi.
         CushionMap.fit(
             np.repeat([1e4, 2e4], 4),
@@ -176,5 +178,5 @@ def test_degenerate_table_raises() -> None:
             np.ones(8),
             ambient_pressure=100.0,
         )
-    with pytest.raises(ValueError, match="gap must be > 0 m"):
+    with pytest.raises(ArgumentError, match=r"gap = -0.001: must be > 0 m"):
         _map(2).lift(12e3, -1e-3)

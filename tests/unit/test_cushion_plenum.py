@@ -10,6 +10,7 @@ import pytest
 from numpy.typing import ArrayLike
 
 from podsim.core.constants import R_AIR
+from podsim.core.errors import ArgumentError
 from podsim.forces.cushion import CushionState, PlenumCushion
 from podsim.forces.gas import Ambient, orifice_mass_flow
 
@@ -196,29 +197,29 @@ def test_geometry_properties() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"body_radius": -0.6}, "body_radius must be > 0 m, got -0.6"),
-        ({"plate_radius": 0.7}, "plate_radius must be <= body_radius"),
+        ({"body_radius": -0.6}, "body_radius = -0.6: must be > 0 m"),
+        ({"plate_radius": 0.7}, "plate_radius = 0.7: must be <= body_radius"),
         ({"lateral_gap": 0.0}, "lateral_gap"),
         ({"inlet_diameter": math.nan}, "inlet_diameter"),
         ({"body_depth": 0.0}, "body_depth"),
-        ({"cavity_depth": -1e-3}, "cavity_depth must be >= 0 m"),
-        ({"edge_discharge": 1.2}, r"edge_discharge must be in \(0, 1\]"),
+        ({"cavity_depth": -1e-3}, "cavity_depth = -0.001: must be >= 0 m"),
+        ({"edge_discharge": 1.2}, r"edge_discharge = 1.2: must be in \(0, 1\]"),
         ({"inlet_discharge": 0.0}, "inlet_discharge"),
     ],
 )
 def test_bad_geometry_raises(kwargs: dict[str, float], match: str) -> None:
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ArgumentError, match=match):
         replace(PAD, **kwargs)
 
 
 def test_bad_operating_inputs_raise() -> None:
-    with pytest.raises(ValueError, match=r"gap must be > 0 m, got -0.001"):
+    with pytest.raises(ArgumentError, match=r"gap = -0.001: must be > 0 m"):
         PAD.evaluate(13e3, -1e-3, AMB)
-    with pytest.raises(ValueError, match="p_supply must be > the ambient pressure"):
+    with pytest.raises(ArgumentError, match=r"p_supply = 50\.0: must be > the ambient pressure"):
         PAD.evaluate(50.0, 1e-3, AMB)
-    with pytest.raises(ValueError, match="p_supply"):
+    with pytest.raises(ArgumentError, match="p_supply"):
         PAD.max_lift(100.0, AMB)
-    with pytest.raises(ValueError, match="gap must be finite"):
+    with pytest.raises(ArgumentError, match="gap = inf: must be finite"):
         PAD.evaluate(13e3, math.inf, AMB)
-    with pytest.raises(ValueError, match="s must be finite"):
+    with pytest.raises(ArgumentError, match=r"s = \(nan\+0j\): must be finite"):
         PAD.dynamic_stiffness(13e3, 1e-3, AMB, math.nan)

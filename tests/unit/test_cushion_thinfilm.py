@@ -9,6 +9,7 @@ import pytest
 from scipy.integrate import quad
 
 from podsim.core.constants import R_AIR
+from podsim.core.errors import ArgumentError
 from podsim.forces.cushion import GAP_RANGE, RestrictorKind, ThinFilmPad
 from podsim.forces.gas import Ambient, orifice_mass_flow
 
@@ -216,9 +217,12 @@ def test_validity_warnings() -> None:
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"radius": 0.4, "recess_radius": 0.5, "restrictor": "none"}, "recess_radius must be <"),
-        ({"radius": -0.4, "recess_radius": 0.02, "restrictor": "none"}, "radius must be > 0 m"),
-        ({"radius": 0.4, "recess_radius": 0.02, "restrictor": "porous"}, "restrictor must be one"),
+        ({"radius": 0.4, "recess_radius": 0.5, "restrictor": "none"},
+         "recess_radius = 0.5: must be < radius"),
+        ({"radius": -0.4, "recess_radius": 0.02, "restrictor": "none"},
+         "radius = -0.4: must be > 0 m"),
+        ({"radius": 0.4, "recess_radius": 0.02, "restrictor": "porous"},
+         "restrictor = 'porous': must be one of"),
         ({"radius": 0.4, "recess_radius": 0.02, "restrictor": "orifice"}, "restrictor_diameter"),
         (
             {
@@ -242,15 +246,15 @@ def test_validity_warnings() -> None:
     ],
 )
 def test_bad_pad_raises(kwargs: dict[str, object], match: str) -> None:
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ArgumentError, match=match):
         ThinFilmPad(**kwargs)  # type: ignore[arg-type]
 
 
 def test_bad_operating_inputs_raise() -> None:
     pad = _pad("orifice", 2e-3)
-    with pytest.raises(ValueError, match=r"gap must be > 0 m, got -0.001"):
+    with pytest.raises(ArgumentError, match=r"gap = -0.001: must be > 0 m"):
         pad.evaluate(10e3, -1e-3, AMB)
-    with pytest.raises(ValueError, match="p_supply"):
+    with pytest.raises(ArgumentError, match="p_supply"):
         pad.evaluate(90.0, 1e-3, AMB)
-    with pytest.raises(ValueError, match="radius must be a 1-D array"):
+    with pytest.raises(ArgumentError, match=r"radius = 0.5: must be in \[0, 0.4\] m"):
         pad.pressure_profile(10e3, 1e-3, AMB, [0.5])

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from podsim.core.constants import GAMMA_AIR, R_AIR
+from podsim.core.errors import ArgumentError
 from podsim.forces.gas import (
     Ambient,
     critical_flow_function,
@@ -156,12 +157,12 @@ def test_broadcasting() -> None:
     ],
 )
 def test_bad_inputs_raise_value_error_naming_argument(call: object, name: str) -> None:
-    with pytest.raises(ValueError, match=name):
+    with pytest.raises(ArgumentError, match=name):
         call()  # type: ignore[operator]
 
 
 def test_error_message_states_value_and_rule() -> None:
-    with pytest.raises(ValueError, match=r"area must be > 0 m\^2, got -0.001"):
+    with pytest.raises(ArgumentError, match=r"area = -0.001: must be > 0 m\^2"):
         orifice_mass_flow(0.61, -1e-3, 1e4, 100.0, T)
 
 

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from podsim.core.constants import MU0
+from podsim.core.errors import ArgumentError
 from podsim.forces.inductrack import (
     Circuit,
     EnvelopeCircuit,
@@ -405,7 +406,7 @@ def test_envelope_gap_rate_drives_current() -> None:
 
 
 # ------------------------------------------------------------------------------------------
-# input checks: ValueError naming argument, value and rule
+# input checks: ArgumentError naming argument, value and rule
 # ------------------------------------------------------------------------------------------
 GOOD_ARRAY = {"remanence": 1.4, "thickness": 0.02, "segments": 4, "wavelength": 0.1, "width": 0.3}
 GOOD_TRACK = {"pitch": 0.005, "conductor_area": 1e-6, "resistivity": 1.7e-8}
@@ -414,73 +415,74 @@ GOOD_TRACK = {"pitch": 0.005, "conductor_area": 1e-6, "resistivity": 1.7e-8}
 @pytest.mark.parametrize(
     ("field", "value", "match"),
     [
-        ("remanence", -1.2, r"remanence must be > 0 T, got -1\.2"),
-        ("thickness", 0.0, r"thickness must be > 0 m, got 0\.0"),
-        ("segments", 1, r"segments must be an integer >= 2, got 1"),
-        ("segments", 4.0, r"segments must be an integer >= 2, got 4\.0"),
-        ("segments", True, r"segments must be an integer >= 2, got True"),
-        ("wavelength", float("nan"), r"wavelength must be finite, got nan"),
-        ("width", -0.3, r"width must be > 0 m, got -0\.3"),
+        ("remanence", -1.2, r"remanence = -1\.2: must be > 0 T"),
+        ("thickness", 0.0, r"thickness = 0\.0: must be > 0 m"),
+        ("segments", 1, r"segments = 1: must be an integer >= 2"),
+        ("segments", 4.0, r"segments = 4\.0: must be an integer >= 2"),
+        ("segments", True, r"segments = True: must be an integer >= 2"),
+        ("wavelength", float("nan"), r"wavelength = nan: must be finite"),
+        ("width", -0.3, r"width = -0\.3: must be > 0 m"),
     ],
 )
 def test_bad_halbach_array(field: str, value: object, match: str) -> None:
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ArgumentError, match=match):
         HalbachArray(**{**GOOD_ARRAY, field: value})
 
 
 @pytest.mark.parametrize(
     ("field", "value", "match"),
     [
-        ("pitch", 0.0, r"pitch must be > 0 m, got 0\.0"),
-        ("conductor_area", -1e-6, r"conductor_area must be > 0 m\^2, got -1e-06"),
-        ("resistivity", float("inf"), r"resistivity must be finite, got inf"),
-        ("added_inductance", -1e-9, r"added_inductance must be >= 0 H, got -1e-09"),
-        ("inductance_convention", "loop", r"inductance_convention must be 'width' or 'perim"),
+        ("pitch", 0.0, r"pitch = 0\.0: must be > 0 m"),
+        ("conductor_area", -1e-6, r"conductor_area = -1e-06: must be > 0 m\^2"),
+        ("resistivity", float("inf"), r"resistivity = inf: must be finite"),
+        ("added_inductance", -1e-9, r"added_inductance = -1e-09: must be >= 0 H"),
+        ("inductance_convention", "loop",
+         r"inductance_convention = 'loop': must be one of 'width', 'perim"),
     ],
 )
 def test_bad_ladder_track(field: str, value: object, match: str) -> None:
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ArgumentError, match=match):
         LadderTrack(**{**GOOD_TRACK, field: value})
 
 
 @pytest.mark.parametrize(
     ("field", "value", "match"),
     [
-        ("resistance", 0.0, r"resistance must be > 0 ohm, got 0\.0"),
-        ("inductance", -1e-6, r"inductance must be > 0 H, got -1e-06"),
-        ("pitch", "abc", r"pitch must be a real number, got 'abc'"),
+        ("resistance", 0.0, r"resistance = 0\.0: must be > 0 ohm"),
+        ("inductance", -1e-6, r"inductance = -1e-06: must be > 0 H"),
+        ("pitch", "abc", r"pitch = 'abc': must be a real number"),
     ],
 )
 def test_bad_circuit(field: str, value: object, match: str) -> None:
     good = {"resistance": 1e-3, "inductance": 1e-6, "pitch": 0.01}
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(ArgumentError, match=match):
         Circuit(**{**good, field: value})
 
 
 def test_bad_evaluation_inputs() -> None:
     c = T1_TRACK.circuit(T1_ARRAY)
-    with pytest.raises(ValueError, match=r"gap must be > 0 m, got -0\.001"):
+    with pytest.raises(ArgumentError, match=r"gap = -0\.001: must be > 0 m"):
         evaluate(T1_ARRAY, c, 22.0, [0.01, -0.001, 0.02], 100.0)
-    with pytest.raises(ValueError, match=r"gap must be > 0 m, got 0\.0"):
+    with pytest.raises(ArgumentError, match=r"gap = 0\.0: must be > 0 m"):
         lift(T1_ARRAY, c, 22.0, 0.0, 100.0)
-    with pytest.raises(ValueError, match=r"gap must be finite, got nan"):
+    with pytest.raises(ArgumentError, match=r"gap = nan: must be finite"):
         stiffness(T1_ARRAY, c, 22.0, float("nan"), 100.0)
-    with pytest.raises(ValueError, match=r"speed must be >= 0 m/s, got -5\.0"):
+    with pytest.raises(ArgumentError, match=r"speed = -5\.0: must be >= 0 m/s"):
         drag(T1_ARRAY, c, 22.0, 0.01, [10.0, -5.0])
-    with pytest.raises(ValueError, match=r"length must be > 0 m, got -22\.0"):
+    with pytest.raises(ArgumentError, match=r"length = -22\.0: must be > 0 m"):
         damping(T1_ARRAY, c, -22.0, 0.01, 10.0)
-    with pytest.raises(ValueError, match=r"gap must be > 0 m, got -0\.01"):
+    with pytest.raises(ArgumentError, match=r"gap = -0\.01: must be > 0 m"):
         dynamic_stiffness(T1_ARRAY, c, 22.0, -0.01, 10.0, 1j)
-    with pytest.raises(ValueError, match=r"density must be > 0 kg/m\^3, got 0\.0"):
+    with pytest.raises(ArgumentError, match=r"density = 0\.0: must be > 0 kg/m\^3"):
         magnet_mass(T1_ARRAY, 22.0, density=0.0)
-    with pytest.raises(ValueError, match=r"structure_factor must be >= 0, got -0\.1"):
+    with pytest.raises(ArgumentError, match=r"structure_factor = -0\.1: must be >= 0"):
         magnet_mass(T1_ARRAY, 22.0, structure_factor=-0.1)
-    with pytest.raises(ValueError, match=r"length must be > 0 m, got 0\.0"):
+    with pytest.raises(ArgumentError, match=r"length = 0\.0: must be > 0 m"):
         EnvelopeCircuit(T1_ARRAY, c, 0.0)
     env = EnvelopeCircuit(T1_ARRAY, c, 22.0)
-    with pytest.raises(ValueError, match=r"speed must be >= 0 m/s, got -1\.0"):
+    with pytest.raises(ArgumentError, match=r"speed = -1\.0: must be >= 0 m/s"):
         env.steady_state(0.01, -1.0)
-    with pytest.raises(ValueError, match=r"gap_rate must be finite, got inf"):
+    with pytest.raises(ArgumentError, match=r"gap_rate = inf: must be finite"):
         env.derivative(0.0, 0.0, 0.01, float("inf"), 10.0)
-    with pytest.raises(ValueError, match=r"gap must be > 0 m, got -0\.02"):
+    with pytest.raises(ArgumentError, match=r"gap = -0\.02: must be > 0 m"):
         env.forces(0.0, -0.02)

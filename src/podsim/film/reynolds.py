@@ -46,8 +46,8 @@ from numpy.typing import NDArray
 from scipy.optimize import brentq
 from scipy.sparse.linalg import spsolve
 
+from podsim.core import checks
 from podsim.core.constants import R_AIR
-from podsim.core.errors import DesignError, Problem
 from podsim.film.shapes import Shape, cell_area_fraction, segment_crossing
 from podsim.forces.gas import Ambient, orifice_mass_flow
 
@@ -55,17 +55,6 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.intp]
 
 __all__ = ["FilmGrid", "Orifice", "ReynoldsResult", "solve_fed", "solve_film"]
-
-
-def _require(ok: bool, field: str, value: object, rule: str) -> None:
-    if not ok:
-        raise DesignError(Problem(field, value, rule))
-
-
-def _positive(field: str, value: float, unit: str) -> float:
-    ok = isinstance(value, int | float) and math.isfinite(value) and value > 0.0
-    _require(ok, field, value, f"must be a finite number > 0 {unit}")
-    return float(value)
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,15 +90,14 @@ class FilmGrid:
     ) -> FilmGrid:
         """Grid for ``shape`` with a central recess of radius r0 [m].
 
-        Raises DesignError unless 0 < r0 < inner radius - 2 d, cells >= 16 and boundary is
+        Raises ArgumentError unless 0 < r0 < inner radius - 2 d, cells >= 16 and boundary is
         "cut" or "staircase".
         """
-        _require(boundary in ("cut", "staircase"), "boundary", boundary,
-                 "must be 'cut' or 'staircase'")
-        _require(isinstance(cells, int) and cells >= 16, "cells", cells, "must be an int >= 16")
-        r0 = _positive("recess_radius", recess_radius, "m")
+        checks.one_of("boundary", boundary, ("cut", "staircase"))
+        checks.integer("cells", cells, 16)
+        r0 = checks.positive_number("recess_radius", recess_radius, "m")
         d = 2.0 * math.sqrt(shape.area / math.pi) / cells
-        _require(r0 < shape.inner_radius - 2.0 * d, "recess_radius", r0,
+        checks.require(r0 < shape.inner_radius - 2.0 * d, "recess_radius", r0,
                  f"must be < the pad's inner radius minus two cells ({shape.inner_radius:.4g} m)")
         half_x, half_y = shape.half_extent
         nx_half = math.ceil(half_x / d) + 2
@@ -219,9 +207,8 @@ class Orifice:
     discharge: float = 0.61
 
     def __post_init__(self) -> None:
-        _positive("orifice.diameter", self.diameter, "m")
-        ok = math.isfinite(self.discharge) and 0.0 < self.discharge <= 1.0
-        _require(ok, "orifice.discharge", self.discharge, "must be in (0, 1]")
+        checks.positive_number("orifice.diameter", self.diameter, "m")
+        checks.in_range("orifice.discharge", self.discharge, 0.0, 1.0)
 
     @property
     def area(self) -> float:
@@ -409,9 +396,9 @@ class _Film:
 def _film(
     grid: FilmGrid, gap: float, ambient: Ambient, slip: bool, exit_choking: bool
 ) -> _Film:
-    gap = _positive("gap", gap, "m")
-    _require(isinstance(slip, bool), "slip", slip, "must be a bool")
-    _require(isinstance(exit_choking, bool), "exit_choking", exit_choking, "must be a bool")
+    gap = checks.positive_number("gap", gap, "m")
+    checks.flag("slip", slip)
+    checks.flag("exit_choking", exit_choking)
     return _Film(grid, gap, ambient, slip, exit_choking)
 
 
@@ -431,11 +418,11 @@ def solve_film(
     range (check :meth:`ReynoldsResult.warnings`). ``gap`` h [m]; ``ambient`` gives p_a, T
     and mu (Sutherland). Source: cushion.md A2 (radial closed form, slip, exit choking), A4.
 
-    Raises DesignError unless gap > 0 and p_r > p_a (field, value, rule named).
+    Raises ArgumentError unless gap > 0 and p_r > p_a (field, value, rule named).
     """
     film = _film(grid, gap, ambient, slip, exit_choking)
-    pr = _positive("recess_pressure", recess_pressure, "Pa")
-    _require(pr > ambient.pressure, "recess_pressure", pr,
+    pr = checks.positive_number("recess_pressure", recess_pressure, "Pa")
+    checks.require(pr > ambient.pressure, "recess_pressure", pr,
              f"must exceed the tube pressure ({ambient.pressure:g} Pa)")
     g, it = film.solve(pr)
     return film.result(g, pr, math.nan, it)
@@ -458,12 +445,12 @@ def solve_fed(
     orifice law is MODEL.md §3a / cushion.md A1' (:func:`podsim.forces.gas.orifice_mass_flow`).
     Same equations, units and validity as :func:`solve_film`.
 
-    Raises DesignError unless gap > 0 and p_s > p_a.
+    Raises ArgumentError unless gap > 0 and p_s > p_a.
     """
     film = _film(grid, gap, ambient, slip, exit_choking)
-    ps = _positive("supply_pressure", supply_pressure, "Pa")
+    ps = checks.positive_number("supply_pressure", supply_pressure, "Pa")
     pa = ambient.pressure
-    _require(ps > pa, "supply_pressure", ps, f"must exceed the tube pressure ({pa:g} Pa)")
+    checks.require(ps > pa, "supply_pressure", ps, f"must exceed the tube pressure ({pa:g} Pa)")
     temp = ambient.temperature
 
     def balance(pr: float) -> float:

@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.special import ellipe
 
-from podsim.core.errors import DesignError, Problem
+from podsim.core import checks
 
 FloatArray = NDArray[np.float64]
 
@@ -345,12 +345,9 @@ def make_shape(name: str, area: float, *, field: str = "shape") -> Shape:
 
     Raises
     ------
-    DesignError
+    ArgumentError
         Unknown name, or an area that is not a finite positive number; the problem names
         ``field`` (``area`` for the area), the value and the rule.
     """
-    if name not in SHAPES:
-        raise DesignError(Problem(field, name, f"unknown shape; must be one of {list(SHAPES)}"))
-    if not (isinstance(area, int | float) and math.isfinite(area) and area > 0.0):
-        raise DesignError(Problem("area", area, "pad area must be a finite number > 0 m^2"))
-    return SHAPES[name][0](float(area))
+    checks.one_of(field, name, SHAPES)
+    return SHAPES[name][0](checks.positive_number("area", area, "m^2"))

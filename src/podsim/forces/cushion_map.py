@@ -28,8 +28,10 @@ import numpy as np
 import numpy.polynomial.polynomial as npoly
 from numpy.typing import ArrayLike, NDArray
 
+from podsim.core import checks
+from podsim.core.errors import ArgumentError, Problem
 from podsim.forces.cushion import CushionState, ValidityRule
-from podsim.forces.gas import Ambient, _as_float_array, _require_above, _require_positive
+from podsim.forces.gas import Ambient
 
 FloatArray = NDArray[np.float64]
 
@@ -56,11 +58,9 @@ def _fit(xi: FloatArray, eta: FloatArray, values: FloatArray, degree: int, what:
     terms = _monomials(degree)
     design = np.stack([xi**i * eta**j for i, j in terms], axis=1)
     sol, _, rank, _ = np.linalg.lstsq(design, np.log(values), rcond=None)
-    if rank < len(terms):
-        raise ValueError(
-            f"{what} table is rank-deficient for degree {degree}: {len(terms)} coefficients, "
-            f"rank {rank} (need enough distinct p_supply and gap values)"
-        )
+    checks.require(bool(rank >= len(terms)), "degree", degree,
+                   f"leaves the {what} table rank-deficient: {len(terms)} coefficients, rank "
+                   f"{rank} (need enough distinct p_supply and gap values)")
     coef = np.zeros((degree + 1, degree + 1))
     for (i, j), c in zip(terms, sol, strict=True):
         coef[i, j] = c
@@ -120,34 +120,26 @@ class CushionMap:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__  # frozen dataclass: derived fields are set once, here
-        if not (math.isfinite(self.ambient_pressure) and self.ambient_pressure > 0.0):
-            raise ValueError(f"ambient_pressure must be > 0 Pa, got {self.ambient_pressure}")
-        if isinstance(self.degree, bool) or not isinstance(self.degree, int) or self.degree < 1:
-            raise ValueError(f"degree must be an integer >= 1, got {self.degree!r}")
-        ps = _require_above(
-            "p_supply", self.table_p_supply, self.ambient_pressure, "ambient_pressure"
-        )
-        h = _require_positive("gap", self.table_gap, "m")
-        f = _require_positive("lift", self.table_lift, "N")
+        checks.positive_number("ambient_pressure", self.ambient_pressure, "Pa")
+        checks.integer("degree", self.degree, 1)
+        ps = checks.above("p_supply", self.table_p_supply, self.ambient_pressure, "Pa",
+                          "ambient_pressure")
+        h = checks.positive("gap", self.table_gap, "m")
+        f = checks.positive("lift", self.table_lift, "N")
         n = ps.size
         for name, arr in (("gap", h), ("lift", f)):
-            if arr.ndim != 1 or arr.size != n or ps.ndim != 1:
-                raise ValueError(
-                    f"{name} must be a 1-D table of the length of p_supply ({n}), "
-                    f"got shape {arr.shape}"
-                )
+            checks.require(arr.ndim == 1 and arr.size == n and ps.ndim == 1, f"{name} shape",
+                           arr.shape, f"must be a 1-D table of the length of p_supply ({n})")
         n_terms = len(_monomials(self.degree))
-        if n < n_terms:
-            raise ValueError(
-                f"p_supply: degree {self.degree} needs at least {n_terms} points, got {n}"
-            )
+        checks.require(n >= n_terms, "p_supply points", n,
+                       f"degree {self.degree} needs at least {n_terms} points")
         x = np.log(ps - self.ambient_pressure)
         y = np.log(h)
         x_mid, x_half = 0.5 * (x.max() + x.min()), 0.5 * (x.max() - x.min())
         y_mid, y_half = 0.5 * (y.max() + y.min()), 0.5 * (y.max() - y.min())
-        if x_half == 0.0 or y_half == 0.0:
-            which = "p_supply" if x_half == 0.0 else "gap"
-            raise ValueError(f"{which} must take at least two distinct values in the table")
+        for which, half, values in (("p_supply", x_half, ps), ("gap", y_half, h)):
+            checks.require(half != 0.0, which, float(values[0]),
+                           "must take at least two distinct values in the table")
         xi, eta = (x - x_mid) / x_half, (y - y_mid) / y_half
         fit_f = _fit(xi, eta, f, self.degree, "lift")
         set_(self, "_scaling", (float(x_mid), float(x_half), float(y_mid), float(y_half)))
@@ -161,12 +153,9 @@ class CushionMap:
             set_(self, "mass_flow_rms_relative_error", math.nan)
             set_(self, "mass_flow_max_relative_error", math.nan)
         else:
-            m = _require_positive("mass_flow", self.table_mass_flow, "kg/s")
-            if m.shape != ps.shape:
-                raise ValueError(
-                    f"mass_flow must be a 1-D table of the length of p_supply ({n}), "
-                    f"got shape {m.shape}"
-                )
+            m = checks.positive("mass_flow", self.table_mass_flow, "kg/s")
+            checks.require(m.shape == ps.shape, "mass_flow shape", m.shape,
+                           f"must be a 1-D table of the length of p_supply ({n})")
             fit_m = _fit(xi, eta, m, self.degree, "mass_flow")
             set_(self, "mass_flow_coefficients", fit_m.coefficients)
             set_(self, "mass_flow_rms_relative_error", fit_m.rms_relative_error)
@@ -185,17 +174,16 @@ class CushionMap:
         degree: int = 2,
     ) -> CushionMap:
         """Fit a map to points (arrays broadcast together and are flattened)."""
-        arrays = [_as_float_array("p_supply", p_supply), _as_float_array("gap", gap)]
-        arrays.append(_as_float_array("lift", lift))
+        arrays = [checks.finite("p_supply", p_supply), checks.finite("gap", gap)]
+        arrays.append(checks.finite("lift", lift))
         if mass_flow is not None:
-            arrays.append(_as_float_array("mass_flow", mass_flow))
+            arrays.append(checks.finite("mass_flow", mass_flow))
         try:
             flat = [a.ravel() for a in np.broadcast_arrays(*arrays)]
-        except ValueError as exc:
+        except ValueError:
             shapes = ", ".join(str(a.shape) for a in arrays)
-            raise ValueError(
-                f"p_supply, gap, lift (mass_flow) must broadcast together, got {shapes}"
-            ) from exc
+            raise ArgumentError(Problem("shapes", shapes, "p_supply, gap, lift (mass_flow) "
+                                        "must broadcast together")) from None
         as_tuple = [tuple(float(v) for v in a) for a in flat]
         return cls(
             table_p_supply=as_tuple[0],
@@ -224,13 +212,10 @@ class CushionMap:
     def from_dict(cls, d: Mapping[str, Any]) -> CushionMap:
         """Rebuild (refit) a map from :meth:`to_dict` output; unknown or missing keys raise."""
         unknown = sorted(set(d) - set(_KEYS_REQUIRED) - set(_KEYS_OPTIONAL))
-        if unknown:
-            raise ValueError(f"unknown key(s) in cushion map: {unknown}")
+        checks.require(not unknown, "cushion map", unknown, "unknown key(s)")
         missing = [k for k in _KEYS_REQUIRED if k not in d]
-        if missing:
-            raise ValueError(f"missing key(s) in cushion map: {missing}")
-        if d.get("kind", "cushion_map") != "cushion_map":
-            raise ValueError(f"kind must be 'cushion_map', got {d['kind']!r}")
+        checks.require(not missing, "cushion map", missing, "missing key(s)")
+        checks.one_of("kind", d.get("kind", "cushion_map"), ["cushion_map"])
         mass_flow = d.get("mass_flow")
         return cls(
             table_p_supply=tuple(float(v) for v in d["p_supply"]),
@@ -242,9 +227,14 @@ class CushionMap:
         )
 
     # evaluation -----------------------------------------------------------------------------
+    def _same_tube(self, ambient: Ambient) -> None:
+        checks.require(math.isclose(ambient.pressure, self.ambient_pressure, rel_tol=1e-9),
+                       "ambient.pressure", ambient.pressure,
+                       f"must equal the map's ambient_pressure ({self.ambient_pressure:g} Pa)")
+
     def _coords(self, p_supply: ArrayLike, gap: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        ps = _require_above("p_supply", p_supply, self.ambient_pressure, "the map's p_a")
-        h = _require_positive("gap", gap, "m")
+        ps = checks.above("p_supply", p_supply, self.ambient_pressure, "Pa", "the map's p_a")
+        h = checks.positive("gap", gap, "m")
         ps, h = np.broadcast_arrays(ps, h)
         x_mid, x_half, y_mid, y_half = self._scaling
         xi = (np.log(ps - self.ambient_pressure) - x_mid) / x_half
@@ -288,11 +278,7 @@ class CushionMap:
         Points outside the fitted box are extrapolated and flagged by ``validity()``.
         ``ambient.pressure`` must equal the map's ``ambient_pressure`` (relative 1e-9).
         """
-        if not math.isclose(ambient.pressure, self.ambient_pressure, rel_tol=1e-9):
-            raise ValueError(
-                f"ambient.pressure must equal the map's ambient_pressure "
-                f"({self.ambient_pressure:g} Pa), got {ambient.pressure:g} Pa"
-            )
+        self._same_tube(ambient)
         lift = self.lift(p_supply, gap)
         shape = lift.shape
         ps, h = np.broadcast_arrays(
@@ -333,12 +319,8 @@ class CushionMap:
         Exact for the polynomial: for each p_s the maximum of ln F(eta) on eta in [-1, 1] is at
         an end or at a real root of d ln F/d eta inside.
         """
-        if not math.isclose(ambient.pressure, self.ambient_pressure, rel_tol=1e-9):
-            raise ValueError(
-                f"ambient.pressure must equal the map's ambient_pressure "
-                f"({self.ambient_pressure:g} Pa), got {ambient.pressure:g} Pa"
-            )
-        ps = _require_above("p_supply", p_supply, self.ambient_pressure, "the map's p_a")
+        self._same_tube(ambient)
+        ps = checks.above("p_supply", p_supply, self.ambient_pressure, "Pa", "the map's p_a")
         x_mid, x_half, _, _ = self._scaling
         xi = (np.log(ps - self.ambient_pressure) - x_mid) / x_half
         out = np.empty(xi.size)

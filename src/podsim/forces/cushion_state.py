@@ -1,20 +1,15 @@
-"""The common result of every cushion model, its validity rules and input checks."""
+"""The common result of every cushion model, its validity rules and its operating inputs."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from podsim.core import checks
 from podsim.core.constants import GAMMA_AIR
-from podsim.forces.gas import (
-    Ambient,
-    _require_above,
-    _require_positive,
-    critical_pressure_ratio,
-)
+from podsim.forces.gas import Ambient, critical_pressure_ratio
 
 FloatArray = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]
@@ -113,15 +108,8 @@ class CushionState:
 def _inputs(p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient) -> tuple[FloatArray, FloatArray]:
     if not isinstance(ambient, Ambient):
         raise TypeError(f"ambient must be an Ambient, got {type(ambient).__name__}")
-    ps = _require_above("p_supply", p_supply, ambient.pressure, "the ambient pressure")
-    h = _require_positive("gap", gap, "m")
+    ps = checks.above("p_supply", p_supply, ambient.pressure, "Pa", "the ambient pressure")
+    h = checks.positive("gap", gap, "m")
     ps, h = np.broadcast_arrays(ps, h)
     return np.array(ps, dtype=np.float64), np.array(h, dtype=np.float64)
-
-
-def _check_geometry(owner: str, name: str, value: float, *, allow_zero: bool = False) -> None:
-    ok = math.isfinite(value) and (value >= 0.0 if allow_zero else value > 0.0)
-    if not ok:
-        rule = ">= 0 m" if allow_zero else "> 0 m"
-        raise ValueError(f"{owner}.{name} must be {rule}, got {value}")
 

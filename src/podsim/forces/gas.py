@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from podsim.core import checks
 from podsim.core.constants import (
     GAMMA_AIR,
     R_AIR,
@@ -49,52 +50,6 @@ __all__ = [
 
 
 # --------------------------------------------------------------------------------------------
-# Input checks shared by the force-law modules (private: podsim.forces.* only).
-# --------------------------------------------------------------------------------------------
-def _as_float_array(name: str, value: ArrayLike) -> FloatArray:
-    arr = np.asarray(value, dtype=np.float64)
-    if not np.all(np.isfinite(arr)):
-        bad = arr[~np.isfinite(arr)].flat[0]
-        raise ValueError(f"{name} must be finite, got {bad}")
-    return arr
-
-
-def _require_positive(name: str, value: ArrayLike, unit: str) -> FloatArray:
-    """Return ``value`` as a float array; raise ``ValueError`` naming it unless all > 0."""
-    arr = _as_float_array(name, value)
-    if np.any(arr <= 0.0):
-        raise ValueError(f"{name} must be > 0 {unit}, got {arr[arr <= 0.0].flat[0]:g}")
-    return arr
-
-
-def _require_nonnegative(name: str, value: ArrayLike, unit: str) -> FloatArray:
-    arr = _as_float_array(name, value)
-    if np.any(arr < 0.0):
-        raise ValueError(f"{name} must be >= 0 {unit}, got {arr[arr < 0.0].flat[0]:g}")
-    return arr
-
-
-def _require_above(name: str, value: ArrayLike, bound: float, bound_name: str) -> FloatArray:
-    """Return ``value`` as a float array; raise unless every element exceeds ``bound`` [Pa]."""
-    arr = _as_float_array(name, value)
-    if np.any(arr <= bound):
-        raise ValueError(
-            f"{name} must be > {bound_name} ({bound:g} Pa), got {arr[arr <= bound].flat[0]:g} Pa"
-        )
-    return arr
-
-
-def _require_discharge(name: str, value: float) -> None:
-    if not (math.isfinite(value) and 0.0 < value <= 1.0):
-        raise ValueError(f"{name} must be in (0, 1], got {value}")
-
-
-def _check_gamma(gamma: float) -> None:
-    if not (math.isfinite(gamma) and gamma > 1.0):
-        raise ValueError(f"gamma must be > 1, got {gamma}")
-
-
-# --------------------------------------------------------------------------------------------
 # Gas properties
 # --------------------------------------------------------------------------------------------
 def sutherland_viscosity(temperature: ArrayLike) -> FloatArray:
@@ -105,7 +60,7 @@ def sutherland_viscosity(temperature: ArrayLike) -> FloatArray:
     about
     2 % for 170-1900 K; independent of pressure down to the slip regime.
     """
-    t = _require_positive("temperature", temperature, "K")
+    t = checks.positive("temperature", temperature, "K")
     ratio = t / SUTHERLAND_T_REF
     return np.asarray(
         SUTHERLAND_MU_REF * ratio**1.5 * (SUTHERLAND_T_REF + SUTHERLAND_S) / (t + SUTHERLAND_S),
@@ -137,12 +92,8 @@ class Ambient:
     temperature: float = 293.15
 
     def __post_init__(self) -> None:
-        for name, value, unit in (
-            ("pressure", self.pressure, "Pa"),
-            ("temperature", self.temperature, "K"),
-        ):
-            if not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"Ambient.{name} must be > 0 {unit}, got {value}")
+        checks.positive_number("Ambient.pressure", self.pressure, "Pa")
+        checks.positive_number("Ambient.temperature", self.temperature, "K")
 
     @property
     def gas_constant(self) -> float:
@@ -189,7 +140,7 @@ class Ambient:
 
         The hard-sphere (Maxwell) definition used by Burgdorfer (1959) and cushion.md A2.
         """
-        p = _require_positive("pressure", pressure, "Pa")
+        p = checks.positive("pressure", pressure, "Pa")
         return np.asarray(self.slip_constant / p, dtype=np.float64)
 
 
@@ -198,13 +149,13 @@ class Ambient:
 # --------------------------------------------------------------------------------------------
 def critical_pressure_ratio(gamma: float = GAMMA_AIR) -> float:
     """Choking pressure ratio x* = (2/(gamma+1))**(gamma/(gamma-1)) [-] (0.5283 for air)."""
-    _check_gamma(gamma)
+    checks.above("gamma", gamma, 1.0)
     return (2.0 / (gamma + 1.0)) ** (gamma / (gamma - 1.0))
 
 
 def critical_flow_function(gamma: float = GAMMA_AIR) -> float:
     """psi* = sqrt(gamma (2/(gamma+1))**((gamma+1)/(gamma-1))) [-] (0.6847 for air)."""
-    _check_gamma(gamma)
+    checks.above("gamma", gamma, 1.0)
     return math.sqrt(gamma * (2.0 / (gamma + 1.0)) ** ((gamma + 1.0) / (gamma - 1.0)))
 
 
@@ -226,11 +177,7 @@ def _psi(x: FloatArray, gamma: float) -> tuple[FloatArray, FloatArray]:
 
 
 def _check_ratio(x: ArrayLike) -> FloatArray:
-    arr = _as_float_array("x", x)
-    if np.any((arr < 0.0) | (arr > 1.0)):
-        bad = arr[(arr < 0.0) | (arr > 1.0)].flat[0]
-        raise ValueError(f"x (pressure ratio p_down/p_up) must be in [0, 1], got {bad:g}")
-    return arr
+    return checks.in_range("x (pressure ratio p_down/p_up)", x, 0.0, 1.0, low_open=False)
 
 
 def flow_function(x: ArrayLike, gamma: float = GAMMA_AIR) -> FloatArray:
@@ -254,7 +201,7 @@ def flow_function(x: ArrayLike, gamma: float = GAMMA_AIR) -> FloatArray:
     ----------
     Anderson, *Modern Compressible Flow*, 3rd ed., §5.4 (isentropic nozzle flow).
     """
-    _check_gamma(gamma)
+    checks.above("gamma", gamma, 1.0)
     return _psi(_check_ratio(x), gamma)[0]
 
 
@@ -264,7 +211,7 @@ def flow_function_derivative(x: ArrayLike, gamma: float = GAMMA_AIR) -> FloatArr
     ``dpsi/dx = x^(1/gamma) (2 x^(1/gamma - 1) - (gamma + 1)) / ((gamma - 1) psi(x))``; it tends
     to -inf as x -> 1 (square-root law of the incompressible orifice) and is -inf at x = 1.
     """
-    _check_gamma(gamma)
+    checks.above("gamma", gamma, 1.0)
     return _psi(_check_ratio(x), gamma)[1]
 
 
@@ -291,12 +238,11 @@ def _orifice(
 def _orifice_inputs(
     discharge: ArrayLike, area: ArrayLike, p_up: ArrayLike, p_down: ArrayLike, temperature: float
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    c = _require_positive("discharge", discharge, "")
-    a = _require_positive("area", area, "m^2")
-    pu = _require_positive("p_up", p_up, "Pa")
-    pd = _require_nonnegative("p_down", p_down, "Pa")
-    if not (math.isfinite(temperature) and temperature > 0.0):
-        raise ValueError(f"temperature must be > 0 K, got {temperature}")
+    c = checks.positive("discharge", discharge)
+    a = checks.positive("area", area, "m^2")
+    pu = checks.positive("p_up", p_up, "Pa")
+    pd = checks.nonnegative("p_down", p_down, "Pa")
+    temperature = checks.positive_number("temperature", temperature, "K")
     return c * a / np.sqrt(R_AIR * temperature), pu, pd
 
 

@@ -39,6 +39,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from podsim.core import checks
 from podsim.core.constants import MU0
 
 __all__ = [
@@ -61,47 +62,6 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 ComplexArray = npt.NDArray[np.complex128]
 InductanceConvention = Literal["width", "perimeter"]
-
-
-# --------------------------------------------------------------------------------------------
-# input checks: cheap, at this layer only, never clip
-# --------------------------------------------------------------------------------------------
-def _scalar(name: str, value: float, unit: str, *, strict: bool = True) -> float:
-    """Return ``value`` as a float after checking it is finite and > 0 (``strict``) or >= 0."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {x!r}")
-    if (x <= 0.0) if strict else (x < 0.0):
-        op = ">" if strict else ">="
-        raise ValueError(f"{name} must be {op} 0 {unit}".rstrip() + f", got {x!r}")
-    return x
-
-
-def _array(name: str, value: npt.ArrayLike, unit: str, *, strict: bool) -> FloatArray:
-    """Return ``value`` as a float array after checking every element is finite and > / >= 0."""
-    try:
-        x = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be real numbers, got {value!r}") from None
-    bad = ~np.isfinite(x)
-    if bad.any():
-        raise ValueError(f"{name} must be finite, got {float(x[bad].flat[0])!r}")
-    bad = (x <= 0.0) if strict else (x < 0.0)
-    if bad.any():
-        op = ">" if strict else ">="
-        raise ValueError(f"{name} must be {op} 0 {unit}, got {float(x[bad].flat[0])!r}")
-    return x
-
-
-def _finite(name: str, value: npt.ArrayLike) -> FloatArray:
-    x = np.asarray(value, dtype=np.float64)
-    bad = ~np.isfinite(x)
-    if bad.any():
-        raise ValueError(f"{name} must be finite, got {float(x[bad].flat[0])!r}")
-    return x
 
 
 # --------------------------------------------------------------------------------------------
@@ -137,14 +97,11 @@ class HalbachArray:
     width: float
 
     def __post_init__(self) -> None:
-        _scalar("remanence", self.remanence, "T")
-        _scalar("thickness", self.thickness, "m")
-        if isinstance(self.segments, bool) or not isinstance(self.segments, int | np.integer):
-            raise ValueError(f"segments must be an integer >= 2, got {self.segments!r}")
-        if self.segments < 2:
-            raise ValueError(f"segments must be an integer >= 2, got {self.segments!r}")
-        _scalar("wavelength", self.wavelength, "m")
-        _scalar("width", self.width, "m")
+        checks.positive_number("remanence", self.remanence, "T")
+        checks.positive_number("thickness", self.thickness, "m")
+        checks.integer("segments", self.segments, 2)
+        checks.positive_number("wavelength", self.wavelength, "m")
+        checks.positive_number("width", self.width, "m")
 
     @property
     def wavenumber(self) -> float:
@@ -177,9 +134,9 @@ class Circuit:
     pitch: float
 
     def __post_init__(self) -> None:
-        _scalar("resistance", self.resistance, "ohm")
-        _scalar("inductance", self.inductance, "H")
-        _scalar("pitch", self.pitch, "m")
+        checks.positive_number("resistance", self.resistance, "ohm")
+        checks.positive_number("inductance", self.inductance, "H")
+        checks.positive_number("pitch", self.pitch, "m")
 
 
 @dataclass(frozen=True)
@@ -213,15 +170,12 @@ class LadderTrack:
     inductance_convention: InductanceConvention = "width"
 
     def __post_init__(self) -> None:
-        _scalar("pitch", self.pitch, "m")
-        _scalar("conductor_area", self.conductor_area, "m^2")
-        _scalar("resistivity", self.resistivity, "ohm m")
-        _scalar("added_inductance", self.added_inductance, "H", strict=False)
-        if self.inductance_convention not in ("width", "perimeter"):
-            raise ValueError(
-                "inductance_convention must be 'width' or 'perimeter', "
-                f"got {self.inductance_convention!r}"
-            )
+        checks.positive_number("pitch", self.pitch, "m")
+        checks.positive_number("conductor_area", self.conductor_area, "m^2")
+        checks.positive_number("resistivity", self.resistivity, "ohm m")
+        checks.nonnegative_number("added_inductance", self.added_inductance, "H")
+        checks.one_of("inductance_convention", self.inductance_convention,
+                      ("width", "perimeter"))
 
     def circuit(self, array: HalbachArray) -> Circuit:
         """Resistance and effective inductance of one circuit under ``array``.
@@ -429,9 +383,9 @@ def evaluate(
     ``<< omega``. Sources: Post & Ryutov [1]_; eds.md §2.3-2.7; MagnePlane [3]_ for the
     ``R``/``L`` convention.
     """
-    length = _scalar("length", length, "m")
-    y = _array("gap", gap, "m", strict=True)
-    v = _array("speed", speed, "m/s", strict=False)
+    length = checks.positive_number("length", length, "m")
+    y = checks.positive("gap", gap, "m")
+    v = checks.nonnegative("speed", speed, "m/s")
     y, v = np.broadcast_arrays(y, v)
     vt = transition_speed(array, circuit)
     a = _amplitude(array, circuit, length, y)
@@ -532,9 +486,9 @@ def dynamic_stiffness(
     ``|eta| << lambda / (4 pi)``; the envelope itself needs ``|s| << omega``.
     Source: eds.md §2.7 (derivation), Post & Ryutov [1]_ (circuit).
     """
-    length = _scalar("length", length, "m")
-    y = _array("gap", gap, "m", strict=True)
-    v = _array("speed", speed, "m/s", strict=False)
+    length = checks.positive_number("length", length, "m")
+    y = checks.positive("gap", gap, "m")
+    v = checks.nonnegative("speed", speed, "m/s")
     sc = np.asarray(s, dtype=np.complex128)
     k = array.wavenumber
     alpha = circuit.resistance / circuit.inductance
@@ -570,9 +524,9 @@ def magnet_mass(
     float
         Module mass [kg].
     """
-    length = _scalar("length", length, "m")
-    density = _scalar("density", density, "kg/m^3")
-    structure_factor = _scalar("structure_factor", structure_factor, "", strict=False)
+    length = checks.positive_number("length", length, "m")
+    density = checks.positive_number("density", density, "kg/m^3")
+    structure_factor = checks.nonnegative_number("structure_factor", structure_factor)
     return density * array.width * length * array.thickness * (1.0 + structure_factor)
 
 
@@ -620,7 +574,7 @@ class EnvelopeCircuit:
     length: float
 
     def __post_init__(self) -> None:
-        _scalar("length", self.length, "m")
+        checks.positive_number("length", self.length, "m")
 
     @property
     def circuits(self) -> float:
@@ -629,7 +583,7 @@ class EnvelopeCircuit:
 
     def flux_amplitude(self, gap: npt.ArrayLike) -> FloatArray:
         """``Phi_a = (B0 w / k) exp(-k y)`` [Wb] for gap ``y`` [m] > 0 (eds.md eq. 2)."""
-        y = _array("gap", gap, "m", strict=True)
+        y = checks.positive("gap", gap, "m")
         k = self.array.wavenumber
         return np.asarray(
             self.array.peak_field * self.array.width / k * np.exp(-k * y), dtype=np.float64
@@ -653,7 +607,7 @@ class EnvelopeCircuit:
             ``I`` [A] (0-d for scalar inputs).
         """
         phi = self.flux_amplitude(gap)
-        v = _array("speed", speed, "m/s", strict=False)
+        v = checks.nonnegative("speed", speed, "m/s")
         omega = self.array.wavenumber * v
         c = self.circuit
         return np.asarray(
@@ -692,8 +646,8 @@ class EnvelopeCircuit:
             ``dI/dt`` [A/s].
         """
         phi = self.flux_amplitude(gap)
-        ydot = _finite("gap_rate", gap_rate)
-        v = _array("speed", speed, "m/s", strict=False)
+        ydot = checks.finite("gap_rate", gap_rate)
+        v = checks.nonnegative("speed", speed, "m/s")
         i = np.asarray(current, dtype=np.complex128)
         k = self.array.wavenumber
         omega = k * v

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from podsim.core import checks
 from podsim.core.constants import GAMMA_AIR, R_AIR
 from podsim.forces._roots import solve_decreasing
 from podsim.forces.cushion_state import (
@@ -18,15 +19,9 @@ from podsim.forces.cushion_state import (
     CushionState,
     FloatArray,
     ValidityRule,
-    _check_geometry,
     _inputs,
 )
-from podsim.forces.gas import (
-    Ambient,
-    _orifice,
-    _require_above,
-    _require_discharge,
-)
+from podsim.forces.gas import Ambient, _orifice
 
 
 @dataclass(frozen=True)
@@ -135,15 +130,12 @@ class PlenumCushion:
     def __post_init__(self) -> None:
         owner = "PlenumCushion"
         for name in ("body_radius", "plate_radius", "lateral_gap", "inlet_diameter", "body_depth"):
-            _check_geometry(owner, name, getattr(self, name))
-        _check_geometry(owner, "cavity_depth", self.cavity_depth, allow_zero=True)
-        if self.plate_radius > self.body_radius:
-            raise ValueError(
-                f"{owner}.plate_radius must be <= body_radius ({self.body_radius} m), "
-                f"got {self.plate_radius}"
-            )
+            checks.positive_number(f"{owner}.{name}", getattr(self, name), "m")
+        checks.nonnegative_number(f"{owner}.cavity_depth", self.cavity_depth, "m")
+        checks.require(self.plate_radius <= self.body_radius, f"{owner}.plate_radius",
+                       self.plate_radius, f"must be <= body_radius ({self.body_radius} m)")
         for name in ("inlet_discharge", "lateral_discharge", "edge_discharge"):
-            _require_discharge(f"{owner}.{name}", getattr(self, name))
+            checks.in_range(f"{owner}.{name}", getattr(self, name), 0.0, 1.0)
 
     # geometry ---------------------------------------------------------------------------
     @property
@@ -343,8 +335,9 @@ class PlenumCushion:
         """
         ps, h = _inputs(p_supply, gap, ambient)
         s_arr = np.asarray(s, dtype=np.complex128)
-        if not np.all(np.isfinite(s_arr)):
-            raise ValueError("s must be finite")
+        bad = ~np.isfinite(s_arr)
+        checks.require(not bad.any(), "s", complex(s_arr[bad].flat[0]) if bad.any() else 0j,
+                       "must be finite")
         sol = self._solve(ps, h, ambient)
         e, w, a = self._matrices(sol, ambient)
         shape = np.broadcast_shapes(ps.shape, s_arr.shape)
@@ -364,7 +357,7 @@ class PlenumCushion:
         monotonically with h because both pressures do. Used to reject designs that cannot
         levitate at a given supply pressure.
         """
-        ps = _require_above("p_supply", p_supply, ambient.pressure, "the ambient pressure")
+        ps = checks.above("p_supply", p_supply, ambient.pressure, "Pa", "the ambient pressure")
         return np.asarray((ps - ambient.pressure) * self.footprint_area, dtype=np.float64)
 
 

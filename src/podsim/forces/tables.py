@@ -11,6 +11,7 @@ import json
 from importlib import resources
 from typing import Any
 
+from podsim.core import checks
 from podsim.forces.cushion_map import CushionMap
 
 #: Name a design uses -> file in ``podsim/forces/data``.
@@ -27,11 +28,10 @@ def shipped_document(name: str = "cfd-circle") -> dict[str, Any]:
 
     Raises
     ------
-    ValueError
+    ArgumentError
         For a name that is not shipped.
     """
-    if name not in SHIPPED:
-        raise ValueError(f"unknown shipped map {name!r}; available: {sorted(SHIPPED)}")
+    checks.one_of("shipped map", name, sorted(SHIPPED))
     doc: dict[str, Any] = json.loads(data_file(name).read_text())
     return doc
 
@@ -41,8 +41,8 @@ def shipped_table(name: str = "cfd-circle") -> dict[str, Any]:
     (``kind``, ``ambient_pressure``, ``degree`` as shipped, ``p_supply``, ``gap``, ``lift``,
     ``mass_flow``)."""
     doc = shipped_document(name)
-    if not doc.get("fit"):
-        raise ValueError(f"shipped map {name!r} has no fit (too few converged points)")
+    checks.require(bool(doc.get("fit")), "shipped map", name,
+                   "has no fit (too few converged points)")
     table: dict[str, Any] = doc["fit"]["table"]
     return table
 

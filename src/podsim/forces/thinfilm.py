@@ -11,6 +11,7 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike
 
+from podsim.core import checks
 from podsim.core.constants import GAMMA_AIR, R_AIR
 from podsim.forces._roots import solve_decreasing
 from podsim.forces.cushion_state import (
@@ -20,15 +21,9 @@ from podsim.forces.cushion_state import (
     CushionState,
     FloatArray,
     ValidityRule,
-    _check_geometry,
     _inputs,
 )
-from podsim.forces.gas import (
-    Ambient,
-    _orifice,
-    _require_above,
-    _require_discharge,
-)
+from podsim.forces.gas import Ambient, _orifice
 
 RestrictorKind = Literal["orifice", "inherent", "capillary", "none"]
 #: (pad, p_s, p_r, h, ambient) -> (mdot, d mdot/d p_r, d mdot/d h)
@@ -189,23 +184,17 @@ class ThinFilmPad:
 
     def __post_init__(self) -> None:
         owner = "ThinFilmPad"
-        _check_geometry(owner, "radius", self.radius)
-        _check_geometry(owner, "recess_radius", self.recess_radius)
-        if self.recess_radius >= self.radius:
-            raise ValueError(
-                f"{owner}.recess_radius must be < radius ({self.radius} m), "
-                f"got {self.recess_radius}"
-            )
-        kinds = (*_RESTRICTORS, "none")
-        if self.restrictor not in kinds:
-            raise ValueError(f"{owner}.restrictor must be one of {kinds}, got {self.restrictor!r}")
+        checks.positive_number(f"{owner}.radius", self.radius, "m")
+        checks.positive_number(f"{owner}.recess_radius", self.recess_radius, "m")
+        checks.require(self.recess_radius < self.radius, f"{owner}.recess_radius",
+                       self.recess_radius, f"must be < radius ({self.radius} m)")
+        checks.one_of(f"{owner}.restrictor", self.restrictor, (*_RESTRICTORS, "none"))
         if self.restrictor != "none":
-            _check_geometry(owner, "restrictor_diameter", self.restrictor_diameter)
+            checks.positive_number(f"{owner}.restrictor_diameter", self.restrictor_diameter, "m")
         if self.restrictor == "capillary":
-            _check_geometry(owner, "restrictor_length", self.restrictor_length)
-        _require_discharge(f"{owner}.discharge", self.discharge)
-        if not isinstance(self.slip, bool):
-            raise ValueError(f"{owner}.slip must be a bool, got {self.slip!r}")
+            checks.positive_number(f"{owner}.restrictor_length", self.restrictor_length, "m")
+        checks.in_range(f"{owner}.discharge", self.discharge, 0.0, 1.0)
+        checks.flag(f"{owner}.slip", self.slip)
 
     @property
     def area(self) -> float:
@@ -360,9 +349,9 @@ class ThinFilmPad:
         radii in [0, R] [m].
         """
         ps, h = _inputs(p_supply, gap, ambient)
-        r = np.atleast_1d(np.asarray(radius, dtype=np.float64))
-        if r.ndim != 1 or np.any((r < 0.0) | (r > self.radius)):
-            raise ValueError(f"radius must be a 1-D array of values in [0, {self.radius}] m")
+        r = np.atleast_1d(checks.in_range("radius", radius, 0.0, self.radius, "m",
+                                          low_open=False))
+        checks.require(r.ndim == 1, "radius", r.shape, "must be a 1-D array of radii")
         sol = self._solve(ps, h, ambient)
         s = np.clip(np.log(np.maximum(r, self.recess_radius) / self.recess_radius), 0.0, None)
         s = s / self._log_ratio
@@ -381,7 +370,7 @@ class ThinFilmPad:
         it is an upper bound for rejecting designs that cannot levitate, not an operating
         point.
         """
-        ps = _require_above("p_supply", p_supply, ambient.pressure, "the ambient pressure")
+        ps = checks.above("p_supply", p_supply, ambient.pressure, "Pa", "the ambient pressure")
         pa = ambient.pressure
         logh = np.linspace(math.log(GAP_RANGE[0]), math.log(GAP_RANGE[1]), 41)
 
