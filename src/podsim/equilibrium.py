@@ -24,7 +24,7 @@ import numpy as np
 from podsim.assembly.elements import Elements, elements
 from podsim.assembly.feasibility import levitation_problems
 from podsim.assembly.statics import array_static, cushion_states, cushion_warnings
-from podsim.core.constants import G0
+from podsim.core.constants import ALPHA_AIR_BUDGET, G0
 from podsim.core.errors import DesignError, SolverError
 from podsim.core.provenance import podsim_version
 from podsim.design.io import design_hash
@@ -125,8 +125,8 @@ class Equilibrium:
             "settings": dict(self.settings),
             "pads": pads,
             "air_mass_flow_kg_s": flow,
-            "air_budget_kg_s": 0.2,
-            "air_flow_over_budget": flow / 0.2,
+            "air_budget_kg_s": ALPHA_AIR_BUDGET,
+            "air_flow_over_budget": flow / ALPHA_AIR_BUDGET,
             "cushion_force_N": sum(c.force for c in self.cushions),
             "eds_force_N": eds,
             "eds_load_share": eds / self.weight,

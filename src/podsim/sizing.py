@@ -23,7 +23,7 @@ from scipy.optimize import brentq
 
 from podsim.assembly.build import ambient, circuit, halbach, pad_model
 from podsim.assembly.feasibility import intent_levitation_problems, levitation_problems
-from podsim.core.constants import G0
+from podsim.core.constants import ALPHA_AIR_BUDGET, ALPHA_SUPPLY_PRESSURE, G0
 from podsim.core.errors import DesignError, Problem
 from podsim.core.provenance import podsim_version
 from podsim.design.checks import check
@@ -34,22 +34,18 @@ from podsim.design.schema import (
     Cushion,
     Design,
     Magnet,
-    MapPad,
+    MapPadSpec,
     Module,
-    PlenumPad,
-    ThinFilmPad,
+    PlenumPadSpec,
+    ThinFilmPadSpec,
     Vec3,
 )
 from podsim.forces import inductrack
 
-#: Hyperloop Alpha's air budget and bearing pressure (Musk 2013, passenger-plus-vehicle capsule).
-ALPHA_AIR_BUDGET = 0.2  # [kg/s]
-ALPHA_SUPPLY_PRESSURE = 11.2e3  # [Pa]
-
-_PAD_TYPES: dict[str, type[PlenumPad | ThinFilmPad | MapPad]] = {
-    "plenum": PlenumPad,
-    "thin-film": ThinFilmPad,
-    "map": MapPad,
+_PAD_TYPES: dict[str, type[PlenumPadSpec | ThinFilmPadSpec | MapPadSpec]] = {
+    "plenum": PlenumPadSpec,
+    "thin-film": ThinFilmPadSpec,
+    "map": MapPadSpec,
 }
 
 
@@ -257,7 +253,8 @@ def report(design: Design, intent: Intent | None = None) -> SizingReport:
         rows.append(Row(f"supply_pressure_Pa.{name}", f"Supply pressure, pad '{name}'",
                         pad.supply_pressure, "Pa"))
         rows.append(Row(f"supply_over_alpha.{name}",
-                        "  ratio to Hyperloop Alpha's 11.2 kPa bearing air",
+                        f"  ratio to Hyperloop Alpha's {ALPHA_SUPPLY_PRESSURE / 1e3:g} kPa "
+                        "bearing air",
                         pad.supply_pressure / ALPHA_SUPPLY_PRESSURE, ""))
     first = cstates[0][1]
     for key, value in first.pressures.items():
@@ -268,7 +265,8 @@ def report(design: Design, intent: Intent | None = None) -> SizingReport:
         Row("cushion_lift_N", "Cushion lift at the design gaps", lift_c, "N"),
         Row("cushion_stiffness_N_per_m", "Summed cushion stiffness", stiff_c, "N/m"),
         Row("air_mass_flow_kg_s", "Total air mass flow", flow, "kg/s"),
-        Row("air_flow_over_alpha_budget", "  ratio to Hyperloop Alpha's 0.2 kg/s budget",
+        Row("air_flow_over_alpha_budget",
+            f"  ratio to Hyperloop Alpha's {ALPHA_AIR_BUDGET:g} kg/s budget",
             flow / ALPHA_AIR_BUDGET, ""),
     ]
     eds = 0.0
@@ -310,7 +308,8 @@ def report(design: Design, intent: Intent | None = None) -> SizingReport:
     if intent is not None:
         n = cushions_needed(intent, ALPHA_SUPPLY_PRESSURE)
         rows.append(Row("cushions_needed_at_alpha_pressure",
-                        "Cushions of this pad needed at Alpha's 11.2 kPa", n, ""))
+                        f"Cushions of this pad needed at Alpha's "
+                        f"{ALPHA_SUPPLY_PRESSURE / 1e3:g} kPa", n, ""))
     if diagonal > tube.diameter:
         warnings.append("the body cross-section does not fit the tube")
     if flow > ALPHA_AIR_BUDGET:

@@ -1,7 +1,8 @@
-"""Physical constants in SI units.
+"""Physical constants and fixed reference values in SI units.
 
 Taken from :mod:`scipy.constants` where it has them (CODATA values); air properties are the
-standard-atmosphere values used throughout MODEL.md.
+standard-atmosphere values used throughout MODEL.md. The Hyperloop Alpha values are the
+published figures a design is compared with (sizing and equilibrium reports), not inputs.
 """
 
 from scipy import constants as _sc
@@ -19,3 +20,7 @@ GAMMA_AIR: float = 1.4
 SUTHERLAND_MU_REF: float = 1.716e-5
 SUTHERLAND_T_REF: float = 273.15
 SUTHERLAND_S: float = 110.4
+#: Hyperloop Alpha's air budget for the bearings [kg/s] and their supply pressure [Pa]
+#: (Musk 2013, passenger-plus-vehicle capsule).
+ALPHA_AIR_BUDGET: float = 0.2
+ALPHA_SUPPLY_PRESSURE: float = 11.2e3

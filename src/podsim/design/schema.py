@@ -187,22 +187,32 @@ class MapGeometry(Strict):
         return self.radius
 
 
-class PlenumPad(PlenumGeometry):
+# A pad *spec* is what a design file says about a pad type (geometry and supply pressure); the
+# force law built from it is :class:`podsim.forces.plenum.PlenumCushion`,
+# :class:`podsim.forces.thinfilm.ThinFilmPad` or :class:`podsim.forces.cushion_map.CushionMap`
+# (:func:`podsim.assembly.build.pad_model`).
+class PlenumPadSpec(PlenumGeometry):
+    """A plenum pad of a design: its geometry and supply pressure [Pa absolute]."""
+
     supply_pressure: PosPressure
 
 
-class ThinFilmPad(ThinFilmGeometry):
+class ThinFilmPadSpec(ThinFilmGeometry):
+    """A thin-film pad of a design: its geometry and supply pressure [Pa absolute]."""
+
     supply_pressure: PosPressure
 
 
-class MapPad(MapGeometry):
+class MapPadSpec(MapGeometry):
+    """A lift-map pad of a design: its map and supply pressure [Pa absolute]."""
+
     supply_pressure: PosPressure
 
 
 PadGeometry = Annotated[
     PlenumGeometry | ThinFilmGeometry | MapGeometry, Field(discriminator="type")
 ]
-Pad = Annotated[PlenumPad | ThinFilmPad | MapPad, Field(discriminator="type")]
+PadSpec = Annotated[PlenumPadSpec | ThinFilmPadSpec | MapPadSpec, Field(discriminator="type")]
 
 
 class Cushion(Strict):
@@ -315,7 +325,7 @@ class Design(Strict):
     body: Body
     tube: Tube
     operating: Operating
-    pads: dict[Name, Pad] = Field(min_length=1)
+    pads: dict[Name, PadSpec] = Field(min_length=1)
     cushions: list[Cushion] = Field(min_length=1)
     track: Track | None = None
     arrays: dict[Name, HalbachArraySpec] = Field(default_factory=dict)

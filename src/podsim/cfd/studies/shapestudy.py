@@ -103,13 +103,13 @@ def design_point(
 ) -> StudyPoint:
     """The sized industrial-pod pad (see the module docstring); ``pressure``/``gap`` override."""
     from podsim.design import load
-    from podsim.design.schema import PlenumPad
+    from podsim.design.schema import PlenumPadSpec
     from podsim.sizing import size
 
     intent = load("industrial-pod")
     design = size(intent)  # type: ignore[arg-type]
     pad = design.pads["main"]
-    if not isinstance(pad, PlenumPad):
+    if not isinstance(pad, PlenumPadSpec):
         raise DesignError(Problem("pads.main.type", pad.type, "the study needs a plenum pad"))
     plenum = {k: float(getattr(pad, k)) for k in (
         "body_radius", "plate_radius", "lateral_gap", "inlet_diameter", "body_depth",
@@ -182,7 +182,7 @@ def run_study(point: StudyPoint, *, jobs: int = 1, shapes: list[str] | None = No
     """All shapes at ``point``; rows sorted by lift (descending) with ratios to the circle."""
     names = shape_names() if shapes is None else list(shapes)
     for n in names:
-        make_shape(n, point.area)  # DesignError for unknown names
+        make_shape(n, point.area)  # ArgumentError for unknown names
     if "circle" not in names:
         names.insert(0, "circle")
     if jobs < 1:
