@@ -1,4 +1,4 @@
-"""Element assembly and modal analysis against closed forms derived here.
+"""Spring-damper assembly and modal analysis against closed forms derived here.
 
 Each case builds bodies and elements by hand (no design), assembles them with the same code
 the design views use, and compares with a closed form. Tolerances: eigenvalues of small dense
@@ -19,10 +19,10 @@ from podsim.models.kinematics import (
     X_AXIS,
     Z_AXIS,
     Dof,
-    Element,
     RigidBody,
-    element_row,
+    SpringDamper,
     geometric_stiffness,
+    spring_row,
 )
 from podsim.models.linear import assemble
 
@@ -33,8 +33,8 @@ def body(mass: float = 1000.0, ixx: float = 300.0, iyy: float = 2000.0) -> Rigid
     return RigidBody("b", mass, np.zeros(3), np.diag([ixx, iyy, 2200.0]))
 
 
-def spring(name: str, x: float, y: float, k: float, c: float = 0.0, z: float = 0.0) -> Element:
-    return Element(name, "cushion", "b", np.array([x, y, z]), Z_AXIS, k, c, gap=1e-3)
+def spring(name: str, x: float, y: float, k: float, c: float = 0.0, z: float = 0.0) -> SpringDamper:
+    return SpringDamper(name, "cushion", "b", np.array([x, y, z]), Z_AXIS, k, c, gap=1e-3)
 
 
 PLANAR = [Dof("heave", "b", "z"), Dof("pitch", "b", "ry"), Dof("roll", "b", "rx")]
@@ -84,8 +84,8 @@ def test_two_mass_chain() -> None:
     b1 = RigidBody("m1", m1, np.zeros(3))
     b2 = RigidBody("m2", m2, np.array([0.0, 0.0, -0.3]))
     dofs = [Dof("z1", "m1", "z"), Dof("z2", "m2", "z")]
-    els = [Element("ground", "eds", "m1", np.zeros(3), Z_AXIS, k1, 0.0),
-           Element("link", "link-vertical", "m2", b2.cg, Z_AXIS, k2, 0.0, "m1", b2.cg)]
+    els = [SpringDamper("ground", "eds", "m1", np.zeros(3), Z_AXIS, k1, 0.0),
+           SpringDamper("link", "link-vertical", "m2", b2.cg, Z_AXIS, k2, 0.0, "m1", b2.cg)]
     model = assemble("t", [b1, b2], dofs, els, [], 0, {})
     # det([[k1 + k2 - w2 m1, -k2], [-k2, k2 - w2 m2]]) = 0
     p = (k1 + k2) / m1 + k2 / m2
@@ -99,7 +99,8 @@ def test_free_chain_has_one_rigid_mode_and_inertial_load_balances_drive() -> Non
     b1 = RigidBody("body", 900.0, np.zeros(3))
     b2 = RigidBody("front", 100.0, np.array([2.0, 0.0, -0.4]))
     dofs = [Dof("body_surge", "body", "x"), Dof("front_surge", "front", "x")]
-    els = [Element("link", "link-longitudinal", "body", b2.cg, X_AXIS, 1e6, 1e3, "front", b2.cg)]
+    els = [SpringDamper("link", "link-longitudinal", "body", b2.cg, X_AXIS, 1e6, 1e3, "front",
+                        b2.cg)]
     loads = [("front", b2.cg, X_AXIS, 1000.0)]  # the whole pod's drive force on the module
     model = assemble("t", [b1, b2], dofs, els, loads, 1, {})
     np.testing.assert_allclose(model.b, [-900.0, 900.0])
@@ -114,7 +115,7 @@ def test_free_chain_has_one_rigid_mode_and_inertial_load_balances_drive() -> Non
 def test_single_dof_damped_eigenvalue() -> None:
     m, k, c = 500.0, 2e5, 1500.0
     model = assemble("t", [RigidBody("b", m, np.zeros(3))], [Dof("z", "b", "z")],
-                     [Element("s", "cushion", "b", np.zeros(3), Z_AXIS, k, c)], [], 0, {})
+                     [SpringDamper("s", "cushion", "b", np.zeros(3), Z_AXIS, k, c)], [], 0, {})
     md = modes(model).modes[0]
     zeta = c / (2 * math.sqrt(k * m))
     fn = math.sqrt(k / m) / (2 * math.pi)
@@ -129,8 +130,8 @@ def test_kinematic_row_matches_model_convention() -> None:
             Dof("phi", "b", "rx")]
     p = np.array([3.0, -0.6, 0.2])
     x, y, z = p - b.cg
-    vert = element_row(Element("v", "cushion", "b", p, Z_AXIS, 1.0, 0.0), {"b": b}, dofs)
-    lon = element_row(Element("l", "link", "b", p, X_AXIS, 1.0, 0.0), {"b": b}, dofs)
+    vert = spring_row(SpringDamper("v", "cushion", "b", p, Z_AXIS, 1.0, 0.0), {"b": b}, dofs)
+    lon = spring_row(SpringDamper("l", "link", "b", p, X_AXIS, 1.0, 0.0), {"b": b}, dofs)
     np.testing.assert_allclose(vert, [0.0, 1.0, -x, y], atol=1e-15)
     np.testing.assert_allclose(lon, [1.0, 0.0, z, 0.0], atol=1e-15)
 
@@ -144,7 +145,7 @@ def test_geometric_stiffness_is_the_hessian_of_a_turning_preload(direction: np.n
     b = RigidBody("b", 1.0, np.array([0.2, 0.0, 0.9]))
     point = np.array([4.0, 0.6, 0.0])
     preload = 5e4
-    el = Element("e", "cushion", "b", point, n, 0.0, 0.0, preload=preload)
+    el = SpringDamper("e", "cushion", "b", point, n, 0.0, 0.0, preload=preload)
     dofs = [Dof("rx", "b", "rx"), Dof("ry", "b", "ry"), Dof("rz", "b", "rz")]
     r = point - b.cg
 
@@ -175,7 +176,7 @@ def test_a_new_view_needs_only_a_registered_builder(design: object) -> None:
     def heave_only(eq: Equilibrium, geometric: bool) -> object:
         mp = eq.parts.mass
         pod = RigidBody("pod", mp.mass, mp.cg, mp.tensor)
-        els = [Element(c.name, "cushion", "pod", mp.cg, Z_AXIS, c.stiffness, c.damping)
+        els = [SpringDamper(c.name, "cushion", "pod", mp.cg, Z_AXIS, c.stiffness, c.damping)
                for c in eq.cushions]
         return assemble("heave-only", [pod], [Dof("heave", "pod", "z")], els, [], 0, {})
 

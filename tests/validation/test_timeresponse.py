@@ -21,7 +21,7 @@ from podsim.analysis.simulation import run, touchdown_free_scale
 from podsim.analysis.timeresponse import default_dt, simulate
 from podsim.design import Design
 from podsim.equilibrium import solve
-from podsim.models.kinematics import X_AXIS, Dof, Element, RigidBody
+from podsim.models.kinematics import X_AXIS, Dof, RigidBody, SpringDamper
 from podsim.models.linear import LinearModel, assemble
 from podsim.models.views import build
 
@@ -32,7 +32,7 @@ A = 0.5 * G
 def sdof(m: float = 1000.0, k: float = 4e5, c: float = 2e3) -> LinearModel:
     """A body on one longitudinal spring to the guideway: m x'' + c x' + k x = -m a(t)."""
     body = RigidBody("b", m, np.zeros(3), np.diag([1.0, 1.0, 1.0]))
-    spring = Element("s", "drive", "b", np.zeros(3), X_AXIS, k, c)
+    spring = SpringDamper("s", "drive", "b", np.zeros(3), X_AXIS, k, c)
     return assemble("sdof", [body], [Dof("surge", "b", "x")], [spring], [], 0, {})
 
 

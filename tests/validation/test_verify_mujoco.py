@@ -201,12 +201,12 @@ def test_rk4_step_converges() -> None:
 def test_direct_response_reference_is_exact_for_a_single_dof() -> None:
     """The stand-in reference (solve_ivp) against the closed form of a step on one mass:
     x(t) = (F/k)(1 - cos w t) for an undamped oscillator from rest, to 1e-9 of F/k."""
-    from podsim.models.kinematics import Z_AXIS, Dof, Element, RigidBody
+    from podsim.models.kinematics import Z_AXIS, Dof, RigidBody, SpringDamper
     from podsim.models.linear import assemble
 
     body = RigidBody("b", 2.0, np.zeros(3), np.eye(3))
     model = assemble("1dof", [body], [Dof("heave", "b", "z")],
-                     [Element("s", "cushion", "b", np.zeros(3), Z_AXIS, 800.0, 0.0)],
+                     [SpringDamper("s", "cushion", "b", np.zeros(3), Z_AXIS, 800.0, 0.0)],
                      [("b", np.zeros(3), Z_AXIS, 3.0)], 0, {})
     times = np.linspace(0.0, 2.0, 201)
     q = direct_response(model, lambda t: 1.0, times, [])[:, 0]

@@ -1,5 +1,12 @@
 """The force elements of a design, positioned relative to the whole-pod CG.
 
+"Element" in :mod:`podsim.assembly` (and in the equilibrium's results) means a *force element*:
+one cushion (:class:`CushionElement`) or one magnet array on its share of the module links
+(:class:`MagnetElement`), each with its nonlinear force law. The vibration models linearise
+them into spring-dampers (:class:`podsim.models.kinematics.SpringDamper`), which are a
+different thing: one force element may become one spring-damper or two (an EDS spring and a
+link).
+
 One list serves the static equilibrium and the vibration models (MODEL.md §1): every element
 acts vertically at (x, y) from the CG, and its gap is ``gap0 + dz`` with dz = z - x theta + y phi
 (z up, pitch nose-down positive, roll right-side-down positive). MODEL.md writes ``h0 - dz``; with
@@ -23,6 +30,8 @@ from podsim.forces.inductrack import Circuit, HalbachArray
 
 @dataclass(frozen=True)
 class CushionElement:
+    """One cushion of the design: its pad's force law, supply pressure, position and gap."""
+
     name: str
     pad: str
     model: PadModel
@@ -35,6 +44,8 @@ class CushionElement:
 
 @dataclass(frozen=True)
 class MagnetElement:
+    """One Halbach array of a module over the track, on its share of the module's links."""
+
     name: str
     module: str
     array: HalbachArray
@@ -50,6 +61,8 @@ class MagnetElement:
 
 @dataclass(frozen=True)
 class Elements:
+    """Every force element of a design, with the tube gas, the speed and the mass properties."""
+
     cushions: list[CushionElement]
     magnets: list[MagnetElement]
     ambient: Ambient
@@ -62,6 +75,14 @@ class Elements:
 
 
 def elements(design: Design) -> Elements:
+    """The force elements of ``design`` about its CG (pad force laws built once per pad type).
+
+    Raises
+    ------
+    DesignError
+        When a pad's force law cannot be built from the design (a shipped table at another
+        tube pressure, a lift table that cannot be fitted).
+    """
     mp = mass_properties(design)
     cx, cy = float(mp.cg[0]), float(mp.cg[1])
     models = {}

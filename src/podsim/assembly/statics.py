@@ -82,7 +82,7 @@ def cushion_warnings(parts: Elements, q: np.ndarray) -> list[str]:
 
 
 def _pick(state: CushionState, j: int) -> CushionState:
-    """Element ``j`` of a vectorised state (every array field sliced, dicts entry-wise)."""
+    """Entry ``j`` of a vectorised state (every array field sliced, dicts entry-wise)."""
 
     def at(a: Any) -> Any:
         if isinstance(a, dict):

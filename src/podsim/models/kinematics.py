@@ -1,4 +1,11 @@
-"""Small-displacement kinematics of rigid bodies and the elements between them (MODEL.md §1).
+"""Small-displacement kinematics of rigid bodies and the spring-dampers between them (MODEL.md §1).
+
+"Element" in :mod:`podsim.models` means a :class:`SpringDamper`: one linear spring-damper of a
+linear model (``LinearModel.elements``), with a kind such as "cushion", "eds", "magnet",
+"link-vertical". The views build them from the design's *force elements*
+(:mod:`podsim.assembly.elements`: one cushion or one magnet array with its nonlinear force law)
+linearised at the equilibrium; a 3-DOF "magnet" spring-damper is an array's link and EDS in
+series, a 7-DOF view has an "eds" spring-damper and a "link-vertical" one instead.
 
 Each body has six freedoms at its reference point r0 (its CG): translations (x, y, z) and
 small rotations (rx, ry, rz) about the design axes, right-handed. A view keeps some of them;
@@ -61,9 +68,9 @@ class RigidBody:
 
 
 @dataclass(frozen=True)
-class Element:
-    """A linear spring-damper along ``direction`` between a point of ``body_a`` and one of
-    ``body_b`` (None: the guideway).
+class SpringDamper:
+    """A linear spring-damper element along ``direction`` between a point of ``body_a`` and one
+    of ``body_b`` (None: the guideway).
 
     ``stiffness`` and ``damping`` are per unit deformation [N/m, N s/m]. ``preload`` is the
     static force the element pushes body A with along ``direction`` [N] (a cushion's lift, a
@@ -102,7 +109,7 @@ def selection(dofs: list[Dof], body: str) -> np.ndarray:
     return s
 
 
-def element_row(el: Element, bodies: dict[str, RigidBody], dofs: list[Dof]) -> np.ndarray:
+def spring_row(el: SpringDamper, bodies: dict[str, RigidBody], dofs: list[Dof]) -> np.ndarray:
     """Kinematic row J of an element: delta = J q."""
     n = np.asarray(el.direction, dtype=float)
     row = n @ point_jacobian(bodies[el.body_a], el.point_a) @ selection(dofs, el.body_a)
@@ -112,7 +119,8 @@ def element_row(el: Element, bodies: dict[str, RigidBody], dofs: list[Dof]) -> n
     return np.asarray(row, dtype=float)
 
 
-def geometric_stiffness(el: Element, bodies: dict[str, RigidBody], dofs: list[Dof]) -> np.ndarray:
+def geometric_stiffness(el: SpringDamper, bodies: dict[str, RigidBody], dofs: list[Dof]
+                        ) -> np.ndarray:
     """Stiffness from the element's preload turning with the body it acts on.
 
     To second order a rotation vector omega moves a body point r (from the reference) by

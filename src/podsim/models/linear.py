@@ -1,4 +1,8 @@
-"""The linear vibration model: M q'' + C q' + K q = b a(t) about the static equilibrium."""
+"""The linear vibration model: M q'' + C q' + K q = b a(t) about the static equilibrium.
+
+Its elements are spring-dampers (:class:`~podsim.models.kinematics.SpringDamper`), not the
+design's force elements (:mod:`podsim.assembly.elements`) they were linearised from.
+"""
 
 from __future__ import annotations
 
@@ -10,12 +14,12 @@ import numpy as np
 from podsim.models.kinematics import (
     X_AXIS,
     Dof,
-    Element,
     RigidBody,
-    element_row,
+    SpringDamper,
     geometric_stiffness,
     point_jacobian,
     selection,
+    spring_row,
 )
 
 
@@ -31,7 +35,7 @@ class LinearModel:
     b : maneuver input vector: the generalised force per unit reference acceleration a(t)
         [N per m/s^2], i.e. the inertial loads -m_i a on the longitudinal freedoms plus the
         drive force where the drive is force-driven (MODEL.md §7).
-    elements : every element with its kinematic row ``rows[i]`` (delta_i = rows[i] q).
+    elements : every spring-damper with its kinematic row ``rows[i]`` (delta_i = rows[i] q).
     rigid_modes : how many zero-frequency modes the view has by construction.
     operating_point : what the matrices were linearised about (design name, hash, speed,
         equilibrium heave/pitch/roll) and the settings that built them.
@@ -43,7 +47,7 @@ class LinearModel:
     C: np.ndarray
     K: np.ndarray
     b: np.ndarray
-    elements: list[Element]
+    elements: list[SpringDamper]
     rows: np.ndarray
     bodies: dict[str, RigidBody]
     rigid_modes: int
@@ -88,11 +92,11 @@ class LinearModel:
         return np.asarray(sum(b.mass * b.cg for b in self.bodies.values()) / m, dtype=float)
 
     def gap_elements(self) -> list[int]:
-        """Indices of the elements that are gaps to the guideway (cushions, EDS arrays)."""
+        """Indices of the spring-dampers that are gaps to the guideway (cushions, EDS arrays)."""
         return [i for i, el in enumerate(self.elements) if el.gap is not None]
 
 
-def assemble(view: str, bodies: list[RigidBody], dofs: list[Dof], elements: list[Element],
+def assemble(view: str, bodies: list[RigidBody], dofs: list[Dof], elements: list[SpringDamper],
              loads: list[tuple[str, np.ndarray, np.ndarray, float]], rigid_modes: int,
              operating_point: dict[str, Any], geometric: bool = True) -> LinearModel:
     """Assemble ``K = sum k J^T J (+ geometric)``, ``C = sum c J^T J``, ``M = sum S^T M_b S``.
@@ -112,7 +116,7 @@ def assemble(view: str, bodies: list[RigidBody], dofs: list[Dof], elements: list
     for body_name, point, direction, force in loads:
         j = np.asarray(direction) @ point_jacobian(by_name[body_name], point)
         b_vec += force * (j @ selection(dofs, body_name))
-    rows = np.array([element_row(el, by_name, dofs) for el in elements]).reshape(-1, n)
+    rows = np.array([spring_row(el, by_name, dofs) for el in elements]).reshape(-1, n)
     k_mat = np.zeros((n, n))
     c_mat = np.zeros((n, n))
     for el, row in zip(elements, rows, strict=True):

@@ -24,7 +24,7 @@ from podsim.core.errors import DesignError, Problem
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
-from podsim.models.kinematics import X_AXIS, Z_AXIS, Dof, Element, RigidBody
+from podsim.models.kinematics import X_AXIS, Z_AXIS, Dof, RigidBody, SpringDamper
 from podsim.models.linear import LinearModel, assemble
 
 Load = tuple[str, np.ndarray, np.ndarray, float]
@@ -95,10 +95,11 @@ def placed(eq: Equilibrium, point: np.ndarray) -> np.ndarray:
     return p + np.array([0.0, 0.0, eq.heave]) + np.cross(omega, p - cg)
 
 
-def _cushions(eq: Equilibrium, body: str) -> list[Element]:
+def _cushions(eq: Equilibrium, body: str) -> list[SpringDamper]:
     cg = eq.parts.mass.cg
-    return [Element(c.name, "cushion", body, placed(eq, np.array([c.x + cg[0], c.y + cg[1], 0.0])),
-                    Z_AXIS, c.stiffness, c.damping, preload=c.force, gap=c.gap)
+    return [SpringDamper(c.name, "cushion", body,
+                         placed(eq, np.array([c.x + cg[0], c.y + cg[1], 0.0])),
+                         Z_AXIS, c.stiffness, c.damping, preload=c.force, gap=c.gap)
             for c in eq.cushions]
 
 
@@ -162,8 +163,9 @@ def three_dof(eq: Equilibrium, geometric: bool) -> LinearModel:
         km, cm, kl, cl = res.stiffness, res.damping, el.link_stiffness, el.link_damping
         ks = km * kl / (km + kl)
         cs = ks**2 * (cl / kl**2 + cm / km**2)
-        elements.append(Element(el.name, "magnet", "pod", _array_point(eq, i), Z_AXIS, ks, cs,
-                                preload=res.force, gap=res.gap, gap_gain=kl / (km + kl)))
+        elements.append(SpringDamper(el.name, "magnet", "pod", _array_point(eq, i), Z_AXIS, ks,
+                                     cs, preload=res.force, gap=res.gap,
+                                     gap_gain=kl / (km + kl)))
     loads = _drive_loads(eq, {m.name: "pod" for m in eq.design.modules})
     return assemble("3dof", [pod], dofs, elements, loads, 0, _operating_point(eq), geometric)
 
@@ -184,27 +186,28 @@ def _half_vehicle(eq: Equilibrium, geometric: bool, longitudinal: bool, cushions
                 dofs[2], Dof("rear_surge", rear, "x"), dofs[3]]
     elements = _cushions(eq, "body") if cushions else []
     for i, (el, res) in enumerate(zip(eq.parts.magnets, eq.magnets, strict=True)):
-        elements.append(Element(el.name, "eds", el.module, _array_point(eq, i), Z_AXIS,
-                                res.stiffness, res.damping, preload=res.force, gap=res.gap))
+        elements.append(SpringDamper(el.name, "eds", el.module, _array_point(eq, i), Z_AXIS,
+                                     res.stiffness, res.damping, preload=res.force,
+                                     gap=res.gap))
     for n in (front, rear):
         lk = mods[n].links
         link_force = sum(r.force for e, r in zip(eq.parts.magnets, eq.magnets, strict=True)
                          if e.module == n) - mods[n].mass * G0
-        elements.append(Element(f"{n}-link-vertical", "link-vertical", "body", pts[n], Z_AXIS,
-                                lk.vertical_stiffness, lk.vertical_damping, n, pts[n],
-                                preload=link_force))
+        elements.append(SpringDamper(f"{n}-link-vertical", "link-vertical", "body", pts[n],
+                                     Z_AXIS, lk.vertical_stiffness, lk.vertical_damping, n,
+                                     pts[n], preload=link_force))
         if longitudinal:
-            elements.append(Element(f"{n}-link-longitudinal", "link-longitudinal", "body",
-                                    pts[n], X_AXIS, lk.longitudinal_stiffness,
-                                    lk.longitudinal_damping, n, pts[n]))
+            elements.append(SpringDamper(f"{n}-link-longitudinal", "link-longitudinal", "body",
+                                         pts[n], X_AXIS, lk.longitudinal_stiffness,
+                                         lk.longitudinal_damping, n, pts[n]))
     drive = eq.design.drive
     loads: list[Load] = []
     rigid = 0
     if longitudinal and drive is not None and drive.mode == "coupled":
         assert drive.stiffness is not None and drive.damping is not None
         for n, s in _shares(eq).items():
-            elements.append(Element(f"{n}-drive", "drive", n, pts[n], X_AXIS,
-                                    s * drive.stiffness, s * drive.damping))
+            elements.append(SpringDamper(f"{n}-drive", "drive", n, pts[n], X_AXIS,
+                                         s * drive.stiffness, s * drive.damping))
     elif longitudinal:
         loads = _drive_loads(eq, {front: front, rear: rear})
         rigid = 1
