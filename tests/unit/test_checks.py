@@ -15,25 +15,31 @@ from podsim.core.errors import ArgumentError
 
 
 @pytest.mark.parametrize(("call", "name", "value", "rule"), [
-    (lambda: checks.finite("gap", [1e-3, math.nan]), "gap", "nan", "must be finite"),
-    (lambda: checks.finite("gap", "wide"), "gap", "'wide'", "must be real numbers"),
-    (lambda: checks.positive("gap", [1e-3, -2e-3, -1.0], "m"), "gap", "-0.002",
+    (lambda: checks.array("gap", [1e-3, math.nan]), "gap", "nan", "must be finite"),
+    (lambda: checks.array("gap", "wide"), "gap", "'wide'", "must be real numbers"),
+    (lambda: checks.array("gap", [1e-3, -2e-3, -1.0], "m", above=0.0), "gap", "-0.002",
      "must be > 0 m"),
-    (lambda: checks.positive("area", 0.0, "m^2"), "area", "0.0", "must be > 0 m^2"),
-    (lambda: checks.nonnegative("speed", -5, "m/s"), "speed", "-5.0", "must be >= 0 m/s"),
-    (lambda: checks.above("p_supply", 50.0, 100.0, "Pa", "the ambient pressure"), "p_supply",
-     "50.0", "must be > the ambient pressure (100 Pa)"),
-    (lambda: checks.above("gamma", 1.0, 1.0), "gamma", "1.0", "must be > 1"),
-    (lambda: checks.in_range("discharge", 1.2, 0.0, 1.0), "discharge", "1.2",
+    (lambda: checks.array("area", 0.0, "m^2", above=0.0), "area", "0.0", "must be > 0 m^2"),
+    (lambda: checks.array("speed", -5, "m/s", at_least=0.0), "speed", "-5.0",
+     "must be >= 0 m/s"),
+    (lambda: checks.array("p_supply", 50.0, "Pa", above=100.0, what="the ambient pressure"),
+     "p_supply", "50.0", "must be > the ambient pressure (100 Pa)"),
+    (lambda: checks.array("discharge", 1.2, above=0.0, at_most=1.0), "discharge", "1.2",
      "must be in (0, 1]"),
-    (lambda: checks.in_range("x", [0.5, -0.1], 0.0, 1.0, low_open=False), "x", "-0.1",
+    (lambda: checks.array("x", [0.5, -0.1], at_least=0.0, at_most=1.0), "x", "-0.1",
      "must be in [0, 1]"),
+    (lambda: checks.array("mach", 1.0, below=1.0), "mach", "1.0", "must be < 1"),
+    (lambda: checks.array("share", 2.0, at_most=1.0), "share", "2.0", "must be <= 1"),
     (lambda: checks.number("pitch", "abc"), "pitch", "'abc'", "must be a real number"),
     (lambda: checks.number("pitch", True), "pitch", "True", "must be a real number"),
     (lambda: checks.number("pitch", [1.0, 2.0]), "pitch", "[1.0, 2.0]",
      "must be a single real number"),
-    (lambda: checks.positive_number("length", -22.0, "m"), "length", "-22.0", "must be > 0 m"),
-    (lambda: checks.nonnegative_number("factor", math.inf), "factor", "inf", "must be finite"),
+    (lambda: checks.number("length", -22.0, "m", above=0.0), "length", "-22.0", "must be > 0 m"),
+    (lambda: checks.number("factor", math.inf, at_least=0.0), "factor", "inf",
+     "must be finite"),
+    (lambda: checks.number("added_inductance", -1e-9, "H", at_least=0.0), "added_inductance",
+     "-1e-09", "must be >= 0 H"),
+    (lambda: checks.number("gamma", 0.9, above=1.0), "gamma", "0.9", "must be > 1"),
     (lambda: checks.integer("cells", 8, 16), "cells", "8", "must be an integer >= 16"),
     (lambda: checks.integer("segments", 4.0, 2), "segments", "4.0",
      "must be an integer >= 2"),
@@ -54,7 +60,7 @@ def test_message_names_argument_value_and_rule(call: Callable[[], Any], name: st
 def test_offending_value_is_a_plain_float() -> None:
     """The first bad entry of an array, as a Python float (no 'np.float64(...)' shown)."""
     with pytest.raises(ArgumentError) as info:
-        checks.positive("gap", np.array([[1e-3, 2e-3], [-3e-3, -4e-3]]), "m")
+        checks.array("gap", np.array([[1e-3, 2e-3], [-3e-3, -4e-3]]), "m", above=0.0)
     assert type(info.value.problems[0].value) is float
     assert info.value.problems[0].value == -3e-3
 
@@ -62,18 +68,17 @@ def test_offending_value_is_a_plain_float() -> None:
 def test_argument_error_is_a_value_error() -> None:
     """Callers that catch ValueError (the force laws' old contract) still catch it."""
     with pytest.raises(ValueError, match="gap"):
-        checks.positive("gap", -1.0, "m")
+        checks.array("gap", -1.0, "m", above=0.0)
 
 
 def test_good_values_come_back_as_floats() -> None:
-    arr = checks.positive("gap", [1, 2], "m")
+    arr = checks.array("gap", [1, 2], "m", above=0.0)
     assert arr.dtype == np.float64 and arr.tolist() == [1.0, 2.0]
-    assert checks.finite("x", 3).ndim == 0
-    assert checks.nonnegative("speed", 0.0, "m/s") == 0.0
-    assert checks.above("p", [101.0], 100.0).tolist() == [101.0]
-    assert checks.in_range("c", 1.0, 0.0, 1.0) == 1.0  # (0, 1] includes 1
-    assert checks.in_range("x", 0.0, 0.0, 1.0, low_open=False) == 0.0
-    x = checks.positive_number("length", np.float64(2.5), "m")
+    assert checks.array("x", 3).ndim == 0
+    assert checks.array("speed", 0.0, "m/s", at_least=0.0) == 0.0
+    assert checks.array("c", 1.0, above=0.0, at_most=1.0) == 1.0  # (0, 1] includes 1
+    assert checks.array("x", 0.0, at_least=0.0, at_most=1.0) == 0.0
+    x = checks.number("length", np.float64(2.5), "m", above=0.0)
     assert type(x) is float and x == 2.5
     assert checks.number("n", np.asarray(4)) == 4.0  # a 0-d array is one number
     assert checks.integer("cells", np.int64(40), 16) == 40

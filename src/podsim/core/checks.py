@@ -11,7 +11,6 @@ content is checked by :mod:`podsim.design` instead and raises
 
 from __future__ import annotations
 
-import math
 from collections.abc import Iterable
 from typing import Any, TypeVar
 
@@ -23,20 +22,7 @@ from podsim.core.errors import ArgumentError, Problem
 FloatArray = NDArray[np.float64]
 T = TypeVar("T")
 
-__all__ = [
-    "above",
-    "finite",
-    "flag",
-    "in_range",
-    "integer",
-    "nonnegative",
-    "nonnegative_number",
-    "number",
-    "one_of",
-    "positive",
-    "positive_number",
-    "require",
-]
+__all__ = ["array", "flag", "integer", "number", "one_of", "require"]
 
 
 def require(ok: bool, name: str, value: Any, rule: str) -> None:
@@ -66,13 +52,31 @@ def _first(arr: FloatArray, bad: NDArray[np.bool_]) -> float:
     return float(arr[bad].flat[0])
 
 
-def finite(name: str, value: ArrayLike) -> FloatArray:
-    """``value`` as a float array whose every entry is finite.
+def _bounds_rule(low: float | None, low_open: bool, high: float | None, high_open: bool,
+                 unit: str, what: str | None) -> str:
+    if low is not None and high is not None:
+        span = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
+        return _with_unit(f"must be in {span}", unit)
+    bound, op = (low, ">" if low_open else ">=") if low is not None else (
+        high, "<" if high_open else "<=")
+    limit = _with_unit(f"{bound:g}", unit)
+    return f"must be {op} {what} ({limit})" if what else f"must be {op} {limit}"
+
+
+def array(name: str, value: ArrayLike, unit: str = "", *, above: float | None = None,
+          at_least: float | None = None, below: float | None = None,
+          at_most: float | None = None, what: str | None = None) -> FloatArray:
+    """``value`` as a float array whose every entry is finite and within the bounds given.
 
     Parameters
     ----------
-    name : the argument's name.
+    name : the argument's name (a dotted path for a field of a parameter object).
     value : a number or an array of them.
+    unit : the SI unit shown in a bound's rule ("m", "Pa"; empty for a pure number).
+    above, at_least : exclusive or inclusive lower bound (give at most one).
+    below, at_most : exclusive or inclusive upper bound (give at most one).
+    what : what a single bound is, for the rule: ``above=100.0, what="the ambient pressure"``
+        gives "must be > the ambient pressure (100 Pa)".
 
     Returns
     -------
@@ -82,8 +86,9 @@ def finite(name: str, value: ArrayLike) -> FloatArray:
     Raises
     ------
     ArgumentError
-        Not numbers ("must be real numbers"), or an entry that is NaN or infinite
-        ("must be finite").
+        Not numbers ("must be real numbers"), an entry that is NaN or infinite ("must be
+        finite"), or one out of bounds ("must be > 0 m", "must be in (0, 1]"); the value shown
+        is the first offending entry.
     """
     try:
         arr = np.asarray(value, dtype=np.float64)
@@ -92,133 +97,29 @@ def finite(name: str, value: ArrayLike) -> FloatArray:
     bad = ~np.isfinite(arr)
     if bad.any():
         raise ArgumentError(Problem(name, _first(arr, bad), "must be finite"))
-    return arr
-
-
-def positive(name: str, value: ArrayLike, unit: str = "") -> FloatArray:
-    """``value`` as a finite float array with every entry > 0.
-
-    Parameters
-    ----------
-    name : the argument's name.
-    value : a number or an array of them.
-    unit : the SI unit shown in the rule ("m", "Pa"; empty for a pure number).
-
-    Returns
-    -------
-    numpy.ndarray
-        float64, the shape of ``value``.
-
-    Raises
-    ------
-    ArgumentError
-        An entry that is not finite, or <= 0 ("must be > 0 m").
-    """
-    arr = finite(name, value)
-    bad = arr <= 0.0
+    low, low_open = (above, True) if above is not None else (at_least, False)
+    high, high_open = (below, True) if below is not None else (at_most, False)
+    if low is not None:
+        bad |= (arr <= low) if low_open else (arr < low)
+    if high is not None:
+        bad |= (arr >= high) if high_open else (arr > high)
     if bad.any():
-        raise ArgumentError(Problem(name, _first(arr, bad), _with_unit("must be > 0", unit)))
-    return arr
-
-
-def nonnegative(name: str, value: ArrayLike, unit: str = "") -> FloatArray:
-    """``value`` as a finite float array with every entry >= 0.
-
-    Parameters
-    ----------
-    name : the argument's name.
-    value : a number or an array of them.
-    unit : the SI unit shown in the rule.
-
-    Returns
-    -------
-    numpy.ndarray
-        float64, the shape of ``value``.
-
-    Raises
-    ------
-    ArgumentError
-        An entry that is not finite, or < 0 ("must be >= 0 m/s").
-    """
-    arr = finite(name, value)
-    bad = arr < 0.0
-    if bad.any():
-        raise ArgumentError(Problem(name, _first(arr, bad), _with_unit("must be >= 0", unit)))
-    return arr
-
-
-def above(name: str, value: ArrayLike, bound: float, unit: str = "",
-          what: str | None = None) -> FloatArray:
-    """``value`` as a finite float array with every entry > ``bound``.
-
-    Parameters
-    ----------
-    name : the argument's name.
-    value : a number or an array of them.
-    bound : the exclusive lower bound.
-    unit : the SI unit of value and bound.
-    what : what the bound is, for the rule ("the ambient pressure" gives
-        "must be > the ambient pressure (100 Pa)").
-
-    Returns
-    -------
-    numpy.ndarray
-        float64, the shape of ``value``.
-
-    Raises
-    ------
-    ArgumentError
-        An entry that is not finite, or <= ``bound``.
-    """
-    arr = finite(name, value)
-    bad = arr <= bound
-    if bad.any():
-        limit = _with_unit(f"{bound:g}", unit)
-        rule = f"must be > {what} ({limit})" if what else f"must be > {limit}"
+        rule = _bounds_rule(low, low_open, high, high_open, unit, what)
         raise ArgumentError(Problem(name, _first(arr, bad), rule))
     return arr
 
 
-def in_range(name: str, value: ArrayLike, low: float, high: float, unit: str = "", *,
-             low_open: bool = True, high_open: bool = False) -> FloatArray:
-    """``value`` as a finite float array with every entry between ``low`` and ``high``.
-
-    Parameters
-    ----------
-    name : the argument's name.
-    value : a number or an array of them.
-    low, high : the bounds.
-    unit : the SI unit shown in the rule.
-    low_open, high_open : whether each bound is excluded (default ``(low, high]``, the range
-        of a discharge coefficient).
-
-    Returns
-    -------
-    numpy.ndarray
-        float64, the shape of ``value``.
-
-    Raises
-    ------
-    ArgumentError
-        An entry that is not finite or outside the range ("must be in (0, 1]").
-    """
-    arr = finite(name, value)
-    bad = (arr <= low if low_open else arr < low) | (arr >= high if high_open else arr > high)
-    if bad.any():
-        span = f"{'(' if low_open else '['}{low:g}, {high:g}{')' if high_open else ']'}"
-        raise ArgumentError(Problem(name, _first(arr, bad), _with_unit(f"must be in {span}",
-                                                                       unit)))
-    return arr
-
-
-def number(name: str, value: Any) -> float:
-    """``value`` as one finite float.
+def number(name: str, value: Any, unit: str = "", *, above: float | None = None,
+           at_least: float | None = None, below: float | None = None,
+           at_most: float | None = None, what: str | None = None) -> float:
+    """``value`` as one finite float within the bounds given (see :func:`array`).
 
     Parameters
     ----------
     name : the argument's name.
     value : an int or float (a NumPy scalar or 0-d array included), not a bool, a string or
         an array of several.
+    unit, above, at_least, below, at_most, what : as :func:`array`.
 
     Returns
     -------
@@ -227,7 +128,8 @@ def number(name: str, value: Any) -> float:
     Raises
     ------
     ArgumentError
-        Not a single real number ("must be a real number"), or NaN or infinite.
+        Not a single real number ("must be a real number"), NaN or infinite, or out of
+        bounds.
     """
     require(not isinstance(value, bool | np.bool_ | str | bytes), name, value,
             "must be a real number")
@@ -237,51 +139,8 @@ def number(name: str, value: Any) -> float:
         arr = np.asarray(np.nan)
         require(False, name, value, "must be a real number")
     require(arr.ndim == 0, name, value, "must be a single real number")
-    x = float(arr)
-    require(math.isfinite(x), name, x, "must be finite")
-    return x
-
-
-def positive_number(name: str, value: Any, unit: str = "") -> float:
-    """One finite float > 0 (:func:`number`, then :func:`positive`).
-
-    Parameters
-    ----------
-    name : the argument's name.
-    value : the number.
-    unit : the SI unit shown in the rule.
-
-    Returns
-    -------
-    float
-
-    Raises
-    ------
-    ArgumentError
-        Not a single real number, not finite, or <= 0.
-    """
-    return float(positive(name, number(name, value), unit))
-
-
-def nonnegative_number(name: str, value: Any, unit: str = "") -> float:
-    """One finite float >= 0 (:func:`number`, then :func:`nonnegative`).
-
-    Parameters
-    ----------
-    name : the argument's name.
-    value : the number.
-    unit : the SI unit shown in the rule.
-
-    Returns
-    -------
-    float
-
-    Raises
-    ------
-    ArgumentError
-        Not a single real number, not finite, or < 0.
-    """
-    return float(nonnegative(name, number(name, value), unit))
+    return float(array(name, arr, unit, above=above, at_least=at_least, below=below,
+                       at_most=at_most, what=what))
 
 
 def integer(name: str, value: Any, minimum: int) -> int:

@@ -95,10 +95,11 @@ class FilmGrid:
         """
         checks.one_of("boundary", boundary, ("cut", "staircase"))
         checks.integer("cells", cells, 16)
-        r0 = checks.positive_number("recess_radius", recess_radius, "m")
+        r0 = checks.number("recess_radius", recess_radius, "m", above=0.0)
         d = 2.0 * math.sqrt(shape.area / math.pi) / cells
         checks.require(r0 < shape.inner_radius - 2.0 * d, "recess_radius", r0,
-                 f"must be < the pad's inner radius minus two cells ({shape.inner_radius:.4g} m)")
+                       "must be < the pad's inner radius minus two cells "
+                       f"({shape.inner_radius:.4g} m)")
         half_x, half_y = shape.half_extent
         nx_half = math.ceil(half_x / d) + 2
         ny_half = math.ceil(half_y / d) + 2
@@ -207,8 +208,8 @@ class Orifice:
     discharge: float = 0.61
 
     def __post_init__(self) -> None:
-        checks.positive_number("orifice.diameter", self.diameter, "m")
-        checks.in_range("orifice.discharge", self.discharge, 0.0, 1.0)
+        checks.number("orifice.diameter", self.diameter, "m", above=0.0)
+        checks.array("orifice.discharge", self.discharge, above=0.0, at_most=1.0)
 
     @property
     def area(self) -> float:
@@ -396,7 +397,7 @@ class _Film:
 def _film(
     grid: FilmGrid, gap: float, ambient: Ambient, slip: bool, exit_choking: bool
 ) -> _Film:
-    gap = checks.positive_number("gap", gap, "m")
+    gap = checks.number("gap", gap, "m", above=0.0)
     checks.flag("slip", slip)
     checks.flag("exit_choking", exit_choking)
     return _Film(grid, gap, ambient, slip, exit_choking)
@@ -421,9 +422,8 @@ def solve_film(
     Raises ArgumentError unless gap > 0 and p_r > p_a (field, value, rule named).
     """
     film = _film(grid, gap, ambient, slip, exit_choking)
-    pr = checks.positive_number("recess_pressure", recess_pressure, "Pa")
-    checks.require(pr > ambient.pressure, "recess_pressure", pr,
-             f"must exceed the tube pressure ({ambient.pressure:g} Pa)")
+    pr = checks.number("recess_pressure", recess_pressure, "Pa", above=ambient.pressure,
+                       what="the tube pressure")
     g, it = film.solve(pr)
     return film.result(g, pr, math.nan, it)
 
@@ -448,9 +448,9 @@ def solve_fed(
     Raises ArgumentError unless gap > 0 and p_s > p_a.
     """
     film = _film(grid, gap, ambient, slip, exit_choking)
-    ps = checks.positive_number("supply_pressure", supply_pressure, "Pa")
     pa = ambient.pressure
-    checks.require(ps > pa, "supply_pressure", ps, f"must exceed the tube pressure ({pa:g} Pa)")
+    ps = checks.number("supply_pressure", supply_pressure, "Pa", above=pa,
+                       what="the tube pressure")
     temp = ambient.temperature
 
     def balance(pr: float) -> float:

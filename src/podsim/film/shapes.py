@@ -350,4 +350,4 @@ def make_shape(name: str, area: float, *, field: str = "shape") -> Shape:
         ``field`` (``area`` for the area), the value and the rule.
     """
     checks.one_of(field, name, SHAPES)
-    return SHAPES[name][0](checks.positive_number("area", area, "m^2"))
+    return SHAPES[name][0](checks.number("area", area, "m^2", above=0.0))

@@ -120,12 +120,12 @@ class CushionMap:
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__  # frozen dataclass: derived fields are set once, here
-        checks.positive_number("ambient_pressure", self.ambient_pressure, "Pa")
+        checks.number("ambient_pressure", self.ambient_pressure, "Pa", above=0.0)
         checks.integer("degree", self.degree, 1)
-        ps = checks.above("p_supply", self.table_p_supply, self.ambient_pressure, "Pa",
-                          "ambient_pressure")
-        h = checks.positive("gap", self.table_gap, "m")
-        f = checks.positive("lift", self.table_lift, "N")
+        ps = checks.array("p_supply", self.table_p_supply, "Pa", above=self.ambient_pressure,
+                          what="ambient_pressure")
+        h = checks.array("gap", self.table_gap, "m", above=0.0)
+        f = checks.array("lift", self.table_lift, "N", above=0.0)
         n = ps.size
         for name, arr in (("gap", h), ("lift", f)):
             checks.require(arr.ndim == 1 and arr.size == n and ps.ndim == 1, f"{name} shape",
@@ -153,7 +153,7 @@ class CushionMap:
             set_(self, "mass_flow_rms_relative_error", math.nan)
             set_(self, "mass_flow_max_relative_error", math.nan)
         else:
-            m = checks.positive("mass_flow", self.table_mass_flow, "kg/s")
+            m = checks.array("mass_flow", self.table_mass_flow, "kg/s", above=0.0)
             checks.require(m.shape == ps.shape, "mass_flow shape", m.shape,
                            f"must be a 1-D table of the length of p_supply ({n})")
             fit_m = _fit(xi, eta, m, self.degree, "mass_flow")
@@ -174,10 +174,10 @@ class CushionMap:
         degree: int = 2,
     ) -> CushionMap:
         """Fit a map to points (arrays broadcast together and are flattened)."""
-        arrays = [checks.finite("p_supply", p_supply), checks.finite("gap", gap)]
-        arrays.append(checks.finite("lift", lift))
+        arrays = [checks.array("p_supply", p_supply), checks.array("gap", gap)]
+        arrays.append(checks.array("lift", lift))
         if mass_flow is not None:
-            arrays.append(checks.finite("mass_flow", mass_flow))
+            arrays.append(checks.array("mass_flow", mass_flow))
         try:
             flat = [a.ravel() for a in np.broadcast_arrays(*arrays)]
         except ValueError:
@@ -233,8 +233,9 @@ class CushionMap:
                        f"must equal the map's ambient_pressure ({self.ambient_pressure:g} Pa)")
 
     def _coords(self, p_supply: ArrayLike, gap: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        ps = checks.above("p_supply", p_supply, self.ambient_pressure, "Pa", "the map's p_a")
-        h = checks.positive("gap", gap, "m")
+        ps = checks.array("p_supply", p_supply, "Pa", above=self.ambient_pressure,
+                          what="the map's p_a")
+        h = checks.array("gap", gap, "m", above=0.0)
         ps, h = np.broadcast_arrays(ps, h)
         x_mid, x_half, y_mid, y_half = self._scaling
         xi = (np.log(ps - self.ambient_pressure) - x_mid) / x_half
@@ -320,7 +321,8 @@ class CushionMap:
         an end or at a real root of d ln F/d eta inside.
         """
         self._same_tube(ambient)
-        ps = checks.above("p_supply", p_supply, self.ambient_pressure, "Pa", "the map's p_a")
+        ps = checks.array("p_supply", p_supply, "Pa", above=self.ambient_pressure,
+                          what="the map's p_a")
         x_mid, x_half, _, _ = self._scaling
         xi = (np.log(ps - self.ambient_pressure) - x_mid) / x_half
         out = np.empty(xi.size)

@@ -108,8 +108,9 @@ class CushionState:
 def _inputs(p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient) -> tuple[FloatArray, FloatArray]:
     if not isinstance(ambient, Ambient):
         raise TypeError(f"ambient must be an Ambient, got {type(ambient).__name__}")
-    ps = checks.above("p_supply", p_supply, ambient.pressure, "Pa", "the ambient pressure")
-    h = checks.positive("gap", gap, "m")
+    ps = checks.array("p_supply", p_supply, "Pa", above=ambient.pressure,
+                      what="the ambient pressure")
+    h = checks.array("gap", gap, "m", above=0.0)
     ps, h = np.broadcast_arrays(ps, h)
     return np.array(ps, dtype=np.float64), np.array(h, dtype=np.float64)
 

@@ -60,7 +60,7 @@ def sutherland_viscosity(temperature: ArrayLike) -> FloatArray:
     about
     2 % for 170-1900 K; independent of pressure down to the slip regime.
     """
-    t = checks.positive("temperature", temperature, "K")
+    t = checks.array("temperature", temperature, "K", above=0.0)
     ratio = t / SUTHERLAND_T_REF
     return np.asarray(
         SUTHERLAND_MU_REF * ratio**1.5 * (SUTHERLAND_T_REF + SUTHERLAND_S) / (t + SUTHERLAND_S),
@@ -92,8 +92,8 @@ class Ambient:
     temperature: float = 293.15
 
     def __post_init__(self) -> None:
-        checks.positive_number("Ambient.pressure", self.pressure, "Pa")
-        checks.positive_number("Ambient.temperature", self.temperature, "K")
+        checks.number("Ambient.pressure", self.pressure, "Pa", above=0.0)
+        checks.number("Ambient.temperature", self.temperature, "K", above=0.0)
 
     @property
     def gas_constant(self) -> float:
@@ -140,7 +140,7 @@ class Ambient:
 
         The hard-sphere (Maxwell) definition used by Burgdorfer (1959) and cushion.md A2.
         """
-        p = checks.positive("pressure", pressure, "Pa")
+        p = checks.array("pressure", pressure, "Pa", above=0.0)
         return np.asarray(self.slip_constant / p, dtype=np.float64)
 
 
@@ -149,13 +149,13 @@ class Ambient:
 # --------------------------------------------------------------------------------------------
 def critical_pressure_ratio(gamma: float = GAMMA_AIR) -> float:
     """Choking pressure ratio x* = (2/(gamma+1))**(gamma/(gamma-1)) [-] (0.5283 for air)."""
-    checks.above("gamma", gamma, 1.0)
+    checks.number("gamma", gamma, above=1.0)
     return (2.0 / (gamma + 1.0)) ** (gamma / (gamma - 1.0))
 
 
 def critical_flow_function(gamma: float = GAMMA_AIR) -> float:
     """psi* = sqrt(gamma (2/(gamma+1))**((gamma+1)/(gamma-1))) [-] (0.6847 for air)."""
-    checks.above("gamma", gamma, 1.0)
+    checks.number("gamma", gamma, above=1.0)
     return math.sqrt(gamma * (2.0 / (gamma + 1.0)) ** ((gamma + 1.0) / (gamma - 1.0)))
 
 
@@ -177,7 +177,7 @@ def _psi(x: FloatArray, gamma: float) -> tuple[FloatArray, FloatArray]:
 
 
 def _check_ratio(x: ArrayLike) -> FloatArray:
-    return checks.in_range("x (pressure ratio p_down/p_up)", x, 0.0, 1.0, low_open=False)
+    return checks.array("x (pressure ratio p_down/p_up)", x, at_least=0.0, at_most=1.0)
 
 
 def flow_function(x: ArrayLike, gamma: float = GAMMA_AIR) -> FloatArray:
@@ -201,7 +201,7 @@ def flow_function(x: ArrayLike, gamma: float = GAMMA_AIR) -> FloatArray:
     ----------
     Anderson, *Modern Compressible Flow*, 3rd ed., §5.4 (isentropic nozzle flow).
     """
-    checks.above("gamma", gamma, 1.0)
+    checks.number("gamma", gamma, above=1.0)
     return _psi(_check_ratio(x), gamma)[0]
 
 
@@ -211,7 +211,7 @@ def flow_function_derivative(x: ArrayLike, gamma: float = GAMMA_AIR) -> FloatArr
     ``dpsi/dx = x^(1/gamma) (2 x^(1/gamma - 1) - (gamma + 1)) / ((gamma - 1) psi(x))``; it tends
     to -inf as x -> 1 (square-root law of the incompressible orifice) and is -inf at x = 1.
     """
-    checks.above("gamma", gamma, 1.0)
+    checks.number("gamma", gamma, above=1.0)
     return _psi(_check_ratio(x), gamma)[1]
 
 
@@ -238,11 +238,11 @@ def _orifice(
 def _orifice_inputs(
     discharge: ArrayLike, area: ArrayLike, p_up: ArrayLike, p_down: ArrayLike, temperature: float
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
-    c = checks.positive("discharge", discharge)
-    a = checks.positive("area", area, "m^2")
-    pu = checks.positive("p_up", p_up, "Pa")
-    pd = checks.nonnegative("p_down", p_down, "Pa")
-    temperature = checks.positive_number("temperature", temperature, "K")
+    c = checks.array("discharge", discharge, above=0.0)
+    a = checks.array("area", area, "m^2", above=0.0)
+    pu = checks.array("p_up", p_up, "Pa", above=0.0)
+    pd = checks.array("p_down", p_down, "Pa", at_least=0.0)
+    temperature = checks.number("temperature", temperature, "K", above=0.0)
     return c * a / np.sqrt(R_AIR * temperature), pu, pd
 
 

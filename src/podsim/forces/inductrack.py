@@ -97,11 +97,11 @@ class HalbachArray:
     width: float
 
     def __post_init__(self) -> None:
-        checks.positive_number("remanence", self.remanence, "T")
-        checks.positive_number("thickness", self.thickness, "m")
+        checks.number("remanence", self.remanence, "T", above=0.0)
+        checks.number("thickness", self.thickness, "m", above=0.0)
         checks.integer("segments", self.segments, 2)
-        checks.positive_number("wavelength", self.wavelength, "m")
-        checks.positive_number("width", self.width, "m")
+        checks.number("wavelength", self.wavelength, "m", above=0.0)
+        checks.number("width", self.width, "m", above=0.0)
 
     @property
     def wavenumber(self) -> float:
@@ -134,9 +134,9 @@ class Circuit:
     pitch: float
 
     def __post_init__(self) -> None:
-        checks.positive_number("resistance", self.resistance, "ohm")
-        checks.positive_number("inductance", self.inductance, "H")
-        checks.positive_number("pitch", self.pitch, "m")
+        checks.number("resistance", self.resistance, "ohm", above=0.0)
+        checks.number("inductance", self.inductance, "H", above=0.0)
+        checks.number("pitch", self.pitch, "m", above=0.0)
 
 
 @dataclass(frozen=True)
@@ -170,10 +170,10 @@ class LadderTrack:
     inductance_convention: InductanceConvention = "width"
 
     def __post_init__(self) -> None:
-        checks.positive_number("pitch", self.pitch, "m")
-        checks.positive_number("conductor_area", self.conductor_area, "m^2")
-        checks.positive_number("resistivity", self.resistivity, "ohm m")
-        checks.nonnegative_number("added_inductance", self.added_inductance, "H")
+        checks.number("pitch", self.pitch, "m", above=0.0)
+        checks.number("conductor_area", self.conductor_area, "m^2", above=0.0)
+        checks.number("resistivity", self.resistivity, "ohm m", above=0.0)
+        checks.number("added_inductance", self.added_inductance, "H", at_least=0.0)
         checks.one_of("inductance_convention", self.inductance_convention,
                       ("width", "perimeter"))
 
@@ -383,9 +383,9 @@ def evaluate(
     ``<< omega``. Sources: Post & Ryutov [1]_; eds.md §2.3-2.7; MagnePlane [3]_ for the
     ``R``/``L`` convention.
     """
-    length = checks.positive_number("length", length, "m")
-    y = checks.positive("gap", gap, "m")
-    v = checks.nonnegative("speed", speed, "m/s")
+    length = checks.number("length", length, "m", above=0.0)
+    y = checks.array("gap", gap, "m", above=0.0)
+    v = checks.array("speed", speed, "m/s", at_least=0.0)
     y, v = np.broadcast_arrays(y, v)
     vt = transition_speed(array, circuit)
     a = _amplitude(array, circuit, length, y)
@@ -486,9 +486,9 @@ def dynamic_stiffness(
     ``|eta| << lambda / (4 pi)``; the envelope itself needs ``|s| << omega``.
     Source: eds.md §2.7 (derivation), Post & Ryutov [1]_ (circuit).
     """
-    length = checks.positive_number("length", length, "m")
-    y = checks.positive("gap", gap, "m")
-    v = checks.nonnegative("speed", speed, "m/s")
+    length = checks.number("length", length, "m", above=0.0)
+    y = checks.array("gap", gap, "m", above=0.0)
+    v = checks.array("speed", speed, "m/s", at_least=0.0)
     sc = np.asarray(s, dtype=np.complex128)
     k = array.wavenumber
     alpha = circuit.resistance / circuit.inductance
@@ -524,9 +524,9 @@ def magnet_mass(
     float
         Module mass [kg].
     """
-    length = checks.positive_number("length", length, "m")
-    density = checks.positive_number("density", density, "kg/m^3")
-    structure_factor = checks.nonnegative_number("structure_factor", structure_factor)
+    length = checks.number("length", length, "m", above=0.0)
+    density = checks.number("density", density, "kg/m^3", above=0.0)
+    structure_factor = checks.number("structure_factor", structure_factor, at_least=0.0)
     return density * array.width * length * array.thickness * (1.0 + structure_factor)
 
 
@@ -574,7 +574,7 @@ class EnvelopeCircuit:
     length: float
 
     def __post_init__(self) -> None:
-        checks.positive_number("length", self.length, "m")
+        checks.number("length", self.length, "m", above=0.0)
 
     @property
     def circuits(self) -> float:
@@ -583,7 +583,7 @@ class EnvelopeCircuit:
 
     def flux_amplitude(self, gap: npt.ArrayLike) -> FloatArray:
         """``Phi_a = (B0 w / k) exp(-k y)`` [Wb] for gap ``y`` [m] > 0 (eds.md eq. 2)."""
-        y = checks.positive("gap", gap, "m")
+        y = checks.array("gap", gap, "m", above=0.0)
         k = self.array.wavenumber
         return np.asarray(
             self.array.peak_field * self.array.width / k * np.exp(-k * y), dtype=np.float64
@@ -607,7 +607,7 @@ class EnvelopeCircuit:
             ``I`` [A] (0-d for scalar inputs).
         """
         phi = self.flux_amplitude(gap)
-        v = checks.nonnegative("speed", speed, "m/s")
+        v = checks.array("speed", speed, "m/s", at_least=0.0)
         omega = self.array.wavenumber * v
         c = self.circuit
         return np.asarray(
@@ -646,8 +646,8 @@ class EnvelopeCircuit:
             ``dI/dt`` [A/s].
         """
         phi = self.flux_amplitude(gap)
-        ydot = checks.finite("gap_rate", gap_rate)
-        v = checks.nonnegative("speed", speed, "m/s")
+        ydot = checks.array("gap_rate", gap_rate)
+        v = checks.array("speed", speed, "m/s", at_least=0.0)
         i = np.asarray(current, dtype=np.complex128)
         k = self.array.wavenumber
         omega = k * v

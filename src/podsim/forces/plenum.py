@@ -130,12 +130,12 @@ class PlenumCushion:
     def __post_init__(self) -> None:
         owner = "PlenumCushion"
         for name in ("body_radius", "plate_radius", "lateral_gap", "inlet_diameter", "body_depth"):
-            checks.positive_number(f"{owner}.{name}", getattr(self, name), "m")
-        checks.nonnegative_number(f"{owner}.cavity_depth", self.cavity_depth, "m")
+            checks.number(f"{owner}.{name}", getattr(self, name), "m", above=0.0)
+        checks.number(f"{owner}.cavity_depth", self.cavity_depth, "m", at_least=0.0)
         checks.require(self.plate_radius <= self.body_radius, f"{owner}.plate_radius",
                        self.plate_radius, f"must be <= body_radius ({self.body_radius} m)")
         for name in ("inlet_discharge", "lateral_discharge", "edge_discharge"):
-            checks.in_range(f"{owner}.{name}", getattr(self, name), 0.0, 1.0)
+            checks.array(f"{owner}.{name}", getattr(self, name), above=0.0, at_most=1.0)
 
     # geometry ---------------------------------------------------------------------------
     @property
@@ -357,7 +357,8 @@ class PlenumCushion:
         monotonically with h because both pressures do. Used to reject designs that cannot
         levitate at a given supply pressure.
         """
-        ps = checks.above("p_supply", p_supply, ambient.pressure, "Pa", "the ambient pressure")
+        ps = checks.array("p_supply", p_supply, "Pa", above=ambient.pressure,
+                          what="the ambient pressure")
         return np.asarray((ps - ambient.pressure) * self.footprint_area, dtype=np.float64)
 
 

@@ -184,16 +184,16 @@ class ThinFilmPad:
 
     def __post_init__(self) -> None:
         owner = "ThinFilmPad"
-        checks.positive_number(f"{owner}.radius", self.radius, "m")
-        checks.positive_number(f"{owner}.recess_radius", self.recess_radius, "m")
+        checks.number(f"{owner}.radius", self.radius, "m", above=0.0)
+        checks.number(f"{owner}.recess_radius", self.recess_radius, "m", above=0.0)
         checks.require(self.recess_radius < self.radius, f"{owner}.recess_radius",
                        self.recess_radius, f"must be < radius ({self.radius} m)")
         checks.one_of(f"{owner}.restrictor", self.restrictor, (*_RESTRICTORS, "none"))
         if self.restrictor != "none":
-            checks.positive_number(f"{owner}.restrictor_diameter", self.restrictor_diameter, "m")
+            checks.number(f"{owner}.restrictor_diameter", self.restrictor_diameter, "m", above=0.0)
         if self.restrictor == "capillary":
-            checks.positive_number(f"{owner}.restrictor_length", self.restrictor_length, "m")
-        checks.in_range(f"{owner}.discharge", self.discharge, 0.0, 1.0)
+            checks.number(f"{owner}.restrictor_length", self.restrictor_length, "m", above=0.0)
+        checks.array(f"{owner}.discharge", self.discharge, above=0.0, at_most=1.0)
         checks.flag(f"{owner}.slip", self.slip)
 
     @property
@@ -349,8 +349,8 @@ class ThinFilmPad:
         radii in [0, R] [m].
         """
         ps, h = _inputs(p_supply, gap, ambient)
-        r = np.atleast_1d(checks.in_range("radius", radius, 0.0, self.radius, "m",
-                                          low_open=False))
+        r = np.atleast_1d(checks.array("radius", radius, "m", at_least=0.0,
+                                       at_most=self.radius))
         checks.require(r.ndim == 1, "radius", r.shape, "must be a 1-D array of radii")
         sol = self._solve(ps, h, ambient)
         s = np.clip(np.log(np.maximum(r, self.recess_radius) / self.recess_radius), 0.0, None)
@@ -370,7 +370,8 @@ class ThinFilmPad:
         it is an upper bound for rejecting designs that cannot levitate, not an operating
         point.
         """
-        ps = checks.above("p_supply", p_supply, ambient.pressure, "Pa", "the ambient pressure")
+        ps = checks.array("p_supply", p_supply, "Pa", above=ambient.pressure,
+                          what="the ambient pressure")
         pa = ambient.pressure
         logh = np.linspace(math.log(GAP_RANGE[0]), math.log(GAP_RANGE[1]), 41)
 
