@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import quad
 
 from podsim.analysis import maneuvers as mv
-from podsim.core.errors import ArgumentError, DesignError
+from podsim.core.errors import DesignError
 
 G = 9.80665
 A = 0.5 * G
@@ -129,16 +129,15 @@ def test_missing_table_is_a_clear_error(tmp_path: Path) -> None:
         mv.table(tmp_path / "nope.csv")
 
 
-@pytest.mark.parametrize(("call", "field", "error"), [
-    (lambda: mv.constant(-1.0, T), "mean_accel", ArgumentError),
-    (lambda: mv.constant(A, 0.0), "duration", ArgumentError),
-    (lambda: mv.constant(A, math.inf), "duration", ArgumentError),
-    (lambda: mv.scurve(A, T, jerk=1.0), "jerk", ArgumentError),
-    (lambda: mv.linear(A, T, start=3 * A), "start_accel", ArgumentError),
-    (lambda: mv.standard("zigzag", A, T), "profile", DesignError),
+@pytest.mark.parametrize(("call", "field"), [
+    (lambda: mv.constant(-1.0, T), "mean_accel"),
+    (lambda: mv.constant(A, 0.0), "duration"),
+    (lambda: mv.constant(A, math.inf), "duration"),
+    (lambda: mv.scurve(A, T, jerk=1.0), "jerk"),
+    (lambda: mv.linear(A, T, start=3 * A), "start_accel"),
+    (lambda: mv.standard("zigzag", A, T), "profile"),
 ])
-def test_bad_parameters_name_the_field(call: object, field: str,
-                                       error: type[ArgumentError | DesignError]) -> None:
-    with pytest.raises(error) as info:
+def test_bad_parameters_name_the_field(call: object, field: str) -> None:
+    with pytest.raises(DesignError) as info:
         call()  # type: ignore[operator]
     assert info.value.problems[0].field == field

@@ -20,7 +20,6 @@ from typing import Any
 
 import numpy as np
 
-from podsim.core import checks
 from podsim.core.constants import G0
 from podsim.core.errors import DesignError, Problem
 
@@ -171,11 +170,16 @@ def _profile(kind: str, times: list[float], before: list[float], after: list[flo
     return p.braking() if braking else p
 
 
+def _check(field_name: str, value: float, rule: str, ok: bool) -> None:
+    if not ok:
+        raise DesignError(Problem(field_name, value, rule))
+
+
 def _check_common(mean: float, duration: float) -> None:
-    checks.require(math.isfinite(duration) and duration > 0.0, "duration", duration,
-                   "must be a finite time > 0 s")
-    checks.require(math.isfinite(mean) and mean >= 0.0, "mean_accel", mean,
-                   "must be a finite acceleration >= 0 (use braking=True to brake)")
+    _check("duration", duration, "must be a finite time > 0 s",
+           math.isfinite(duration) and duration > 0.0)
+    _check("mean_accel", mean, "must be a finite acceleration >= 0 (use braking=True to brake)",
+           math.isfinite(mean) and mean >= 0.0)
 
 
 def cruise(duration: float, braking: bool = False) -> Profile:
@@ -200,12 +204,10 @@ def linear(mean: float, duration: float, start: float | None = None,
     """
     _check_common(mean, duration)
     a0 = 2.0 * mean if start is None else float(start)
-    checks.require(math.isfinite(a0) and a0 >= 0, "start_accel", a0,
-                   "must be a finite acceleration >= 0")
+    _check("start_accel", a0, "must be a finite acceleration >= 0", math.isfinite(a0) and a0 >= 0)
     a_end = 2.0 * mean - a0
-    checks.require(a_end >= -1e-12 * max(1.0, mean), "start_accel", a0,
-                   f"must be at most 2 x mean = {2 * mean:g} m/s^2 so that a(T) = "
-                   f"2 a_mean - a0 stays >= 0 (it would be {a_end:g})")
+    _check("start_accel", a0, f"must be at most 2 x mean = {2 * mean:g} m/s^2 so that a(T) = "
+           f"2 a_mean - a0 stays >= 0 (it would be {a_end:g})", a_end >= -1e-12 * max(1.0, mean))
     return _profile("linear", [0.0, duration], [0.0, max(a_end, 0.0)], [a0, 0.0], duration,
                     braking, start_accel_m_s2=a0)
 
@@ -220,12 +222,10 @@ def scurve(mean: float, duration: float, jerk: float = DEFAULT_JERK,
     (comfort.md); the default J is :data:`DEFAULT_JERK`.
     """
     _check_common(mean, duration)
-    checks.require(math.isfinite(jerk) and jerk > 0.0, "jerk", jerk,
-                   "must be a finite jerk > 0 m/s^3")
+    _check("jerk", jerk, "must be a finite jerk > 0 m/s^3", math.isfinite(jerk) and jerk > 0.0)
     need = 4.0 * mean / duration
-    checks.require(jerk >= need, "jerk", jerk,
-                   f"is too low for a mean of {mean:g} m/s^2 over {duration:g} s: it must "
-                   f"be at least 4 a_mean / T = {need:g} m/s^3")
+    _check("jerk", jerk, f"is too low for a mean of {mean:g} m/s^2 over {duration:g} s: it must "
+           f"be at least 4 a_mean / T = {need:g} m/s^3", jerk >= need)
     if mean == 0.0:
         return _profile("scurve", [0.0, duration], [0.0, 0.0], [0.0, 0.0], duration, braking,
                         jerk_limit_m_s3=jerk)
