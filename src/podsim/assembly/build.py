@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from podsim.core.errors import Problem
+from podsim.core.errors import ArgumentError, Problem
 from podsim.design.schema import (
     HalbachArraySpec,
     MapGeometry,
@@ -62,11 +62,12 @@ def pad_model(pad: PlenumGeometry | ThinFilmGeometry | MapGeometry, tube: Tube) 
 def pad_problem(name: str, pad: PlenumGeometry | ThinFilmGeometry | MapGeometry,
                 exc: Exception) -> Problem:
     """The rule a pad breaks when its force law cannot be built (``exc`` says why)."""
+    why = "; ".join(map(str, exc.problems)) if isinstance(exc, ArgumentError) else str(exc)
     if isinstance(pad, MapGeometry):
         if pad.table is not None:
-            return Problem(f"pads.{name}.table", pad.table, str(exc))
-        return Problem(f"pads.{name}.points", "<table>", str(exc))
-    return Problem(f"pads.{name}", getattr(pad, "type", "<pad>"), str(exc))
+            return Problem(f"pads.{name}.table", pad.table, why)
+        return Problem(f"pads.{name}.points", "<table>", why)
+    return Problem(f"pads.{name}", getattr(pad, "type", "<pad>"), why)
 
 
 def halbach(spec: HalbachArraySpec) -> HalbachArray:
