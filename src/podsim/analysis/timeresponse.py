@@ -22,7 +22,6 @@ Displacements are from the static equilibrium; pitch is positive nose down (MODE
 from __future__ import annotations
 
 import itertools
-import json
 import math
 from dataclasses import dataclass
 from typing import Any, Protocol
@@ -268,9 +267,16 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
     nonlinear static deflection under (a(t), v(t)), solved at the knots' sides and on a grid of
     at most 400 instants and interpolated linearly in time between them (it is smooth
     between knots). Rows after a touchdown are NaN; ``touchdown_time_s`` says when.
+
+    Attributes: provenance (podsim version, design and its sha256, model, speed), the profile
+    (kind, direction, mean, duration, ``profile_settings`` and ``profile_knots``: its knot times
+    and the acceleration just before and after each, which give a(t) exactly), the solver and
+    its ``settings``, the ``operating_point``, the ``nonlinear`` flag and the touchdown time and
+    element. The JSON attributes are strict JSON (a non-finite number is ``null``).
     """
     import xarray as xr
 
+    from podsim.analysis.export import attr_json
     from podsim.core.provenance import podsim_version
 
     model = source.linear if isinstance(source, NonlinearModel) else source
@@ -338,9 +344,11 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
             "mean_accel_m_s2": profile.mean,
             "duration_s": profile.duration,
             "solver": str(settings.get("solver", "")),
-            "settings": json.dumps(settings, sort_keys=True),
-            "profile_settings": json.dumps(profile.describe(), sort_keys=True, default=str),
-            "operating_point": json.dumps(op, sort_keys=True, default=str),
+            "settings": attr_json(settings),
+            "profile_settings": attr_json(profile.describe()),
+            "profile_knots": attr_json({"times_s": profile.times, "before_m_s2": profile.before,
+                                        "after_m_s2": profile.after}),
+            "operating_point": attr_json(op),
             "nonlinear": int(isinstance(source, NonlinearModel)),
             "touchdown_time_s": float("nan"),
             "touchdown_element": "",
