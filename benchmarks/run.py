@@ -1,19 +1,81 @@
 """Benchmarks, run on demand (`make bench`; `--quick` in CI for a smoke run).
 
-Each benchmark reports its time as a ratio to a baseline measured in the same run on the same
-machine, so the numbers compare across machines: the baseline is one vectorised evaluation of
-the design's 20 cushions (the unit of work of every force balance).
+Two tables (docs/benchmarks.md says how to read them):
+
+* **Start-up and load times** of what a user does first: the ``podsim`` command (``--help``,
+  ``equilibrium --json``) and a script's import, load, size, replace and equilibrium, each in a
+  fresh Python process (wall time of the process, or the operation's own time inside it, cold:
+  the first call, with the imports it triggers; warm: the median of later calls). They are
+  measured on this tree and, in the same run and interleaved with it, on an earlier commit
+  (``--before``, default the commit before the restructure), and reported as ratios to it,
+  with the machine's load average.
+* **Results files**: size, write and read time of each way of writing the study's runs.
+* **Compute**: the numerics in-process, each as a ratio to a baseline measured in the same run
+  (one vectorised evaluation of the design's 20 cushions, the unit of work of every force
+  balance), so the numbers compare across machines.
+
+Results go to ``--out`` (default ``benchmarks/results.json`` for a full run, nothing for
+``--quick``) and a Markdown table to stdout.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import platform
+import shutil
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
 import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+#: The commit before the restructure into layers: the "before" of the start-up table.
+BEFORE = "ed431dd"
+
+#: The script of the in-process rows: the same user-visible calls run in both trees (the
+#: public names ``podsim.load``, ``podsim.size``, ``podsim.solve_equilibrium`` and
+#: ``Design.replace`` exist in both). It prints the cold time of each step and warm medians.
+OPERATIONS = r"""
+import json, statistics, time
+t = time.perf_counter
+out = {}
+t0 = t(); import podsim; out["import podsim"] = t() - t0
+t0 = t(); intent = podsim.load("industrial-pod"); out["podsim.load('industrial-pod')"] = t() - t0
+t0 = t(); design = podsim.size(intent); out["podsim.size(intent)"] = t() - t0
+t0 = t(); other = design.replace({"operating.speed": 300.0})
+out["design.replace({'operating.speed': 300.0})"] = t() - t0
+t0 = t(); eq = podsim.solve_equilibrium(design); out["podsim.solve_equilibrium(design)"] = t() - t0
+calls = {"podsim.load('industrial-pod')": lambda: podsim.load("industrial-pod"),
+         "podsim.size(intent)": lambda: podsim.size(intent),
+         "design.replace({'operating.speed': 300.0})":
+             lambda: design.replace({"operating.speed": 300.0}),
+         "podsim.solve_equilibrium(design)": lambda: podsim.solve_equilibrium(design)}
+warm = {}
+for name, call in calls.items():
+    runs = []
+    for _ in range(REPEAT):
+        t0 = t(); call(); runs.append(t() - t0)
+    warm[name] = statistics.median(runs)
+print(json.dumps({"cold": out, "warm": warm}))
+"""
+
+#: Whole processes, timed from outside: (row name, arguments after the interpreter).
+PROCESSES: list[tuple[str, list[str]]] = [
+    ("python -c pass (the interpreter alone)", ["-c", "pass"]),
+    ("podsim --help", ["-m", "podsim", "--help"]),
+    ("podsim equilibrium --json", ["-m", "podsim", "equilibrium", "--json"]),
+    ("from podsim import load, size, solve_equilibrium",
+     ["-c", "from podsim import load, size, solve_equilibrium"]),
+]
 
 
 def _time(func: Callable[[], object], repeat: int) -> float:
@@ -25,12 +87,78 @@ def _time(func: Callable[[], object], repeat: int) -> float:
     return statistics.median(runs)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--quick", action="store_true", help="few repeats (smoke run)")
-    args = parser.parse_args()
-    repeat = 3 if args.quick else 20
+def _env(src: Path) -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(src)
+    env.pop("PYTHONSTARTUP", None)
+    return env
 
+
+def _wall(src: Path, args: list[str], cwd: Path) -> float:
+    t0 = time.perf_counter()
+    res = subprocess.run([sys.executable, *args], env=_env(src), cwd=cwd, capture_output=True,
+                         text=True, timeout=600, check=False)
+    took = time.perf_counter() - t0
+    if res.returncode != 0:
+        raise RuntimeError(f"{' '.join(args)} failed with {src}:\n{res.stderr[-2000:]}")
+    return took
+
+
+def _operations(src: Path, cwd: Path, repeat: int) -> dict[str, dict[str, float]]:
+    code = OPERATIONS.replace("REPEAT", str(repeat))
+    res = subprocess.run([sys.executable, "-c", code], env=_env(src), cwd=cwd,
+                         capture_output=True, text=True, timeout=600, check=False)
+    if res.returncode != 0:
+        raise RuntimeError(f"the operations script failed with {src}:\n{res.stderr[-2000:]}")
+    data: dict[str, dict[str, float]] = json.loads(res.stdout.strip().splitlines()[-1])
+    return data
+
+
+def _checkout(rev: str) -> Path | None:
+    """The ``src`` of ``rev`` unpacked into a temporary folder (``git archive``, which leaves
+    the repository as it is), or None when the history does not have it (a shallow clone)."""
+    try:
+        ok = subprocess.run(["git", "-C", str(ROOT), "cat-file", "-e", f"{rev}^{{commit}}"],
+                            capture_output=True, check=False, timeout=60).returncode == 0
+    except (OSError, subprocess.SubprocessError):
+        return None
+    if not ok:
+        return None
+    where = Path(tempfile.mkdtemp(prefix="podsim-before-"))
+    archive = subprocess.run(["git", "-C", str(ROOT), "archive", rev, "src"],
+                             capture_output=True, check=True, timeout=120).stdout
+    subprocess.run(["tar", "-x", "-C", str(where)], input=archive, check=True, timeout=120)
+    return where / "src"
+
+
+def startup(trees: dict[str, Path], runs: int, repeat: int) -> dict[str, Any]:
+    """Median start-up and load times per tree, the trees' runs interleaved so that a change
+    in the machine's load falls on both alike."""
+    cwd = Path(tempfile.mkdtemp(prefix="podsim-bench-"))  # no stray files, no local imports
+    walls: dict[str, dict[str, list[float]]] = {t: {n: [] for n, _ in PROCESSES} for t in trees}
+    ops: dict[str, list[dict[str, dict[str, float]]]] = {t: [] for t in trees}
+    load_start = os.getloadavg()
+    for _ in range(runs):
+        for tree, src in trees.items():
+            for name, args in PROCESSES:
+                walls[tree][name].append(_wall(src, args, cwd))
+            ops[tree].append(_operations(src, cwd, repeat))
+    load_end = os.getloadavg()
+    out: dict[str, Any] = {"runs": runs, "warm_repeats": repeat,
+                           "loadavg_start": load_start, "loadavg_end": load_end, "rows": {}}
+    for tree in trees:
+        rows: dict[str, float] = {f"{n} [process wall]": statistics.median(v)
+                                  for n, v in walls[tree].items()}
+        for phase in ("cold", "warm"):
+            for name in ops[tree][0][phase]:
+                rows[f"{name} [{phase}]"] = statistics.median(r[phase][name] for r in ops[tree])
+        out["rows"][tree] = rows
+    return out
+
+
+def compute(quick: bool) -> dict[str, Any]:
+    """The numerics, in-process, as ratios to the cushion-evaluation baseline."""
+    repeat = 3 if quick else 20
     from podsim.analysis import maneuvers
     from podsim.analysis.modal import modes
     from podsim.analysis.timeresponse import simulate
@@ -51,26 +179,151 @@ def main() -> None:
     model7 = build(eq, "7dof")
     profile = maneuvers.constant(0.5 * 9.80665, 10.0)
     base = _time(lambda: c0.model.evaluate(c0.supply_pressure, gaps, parts.ambient), repeat * 5)
-    cases = {
+    cases: dict[str, Callable[[], object]] = {
+        "load('industrial-pod')": lambda: load("industrial-pod"),
         "size(intent)": lambda: size(intent),  # type: ignore[arg-type]
+        "design.replace(operating.speed)": lambda: design.replace({"operating.speed": 300.0}),
         "equilibrium.solve(design)": lambda: solve(design),
         "build(eq, '7dof')": lambda: build(eq, "7dof"),
         "modes(7dof model)": lambda: modes(model7),
         # A study maneuver: 15 s at 1 ms on the 7-DOF model, exact (expm first-order hold).
         "simulate(7dof, constant, 15 s, exact)": lambda: simulate(model7, profile, t_end=15.0),
     }
-    if not args.quick:  # the ODE paths are ~50x slower; full runs only
+    if not quick:  # the ODE paths are ~50x slower; full runs only
         cases["simulate(7dof, constant, 15 s, ode Radau)"] = lambda: simulate(
             model7, profile, t_end=15.0, solver="ode")
         nonlinear = build_nonlinear(eq, "7dof")
         scurve = maneuvers.scurve(0.5 * 9.80665, 10.0)
         cases["simulate(nonlinear 7dof, scurve, 15 s, lsoda)"] = lambda: simulate(
             nonlinear, scurve, t_end=15.0)
-    results = {"baseline_s": base, "baseline": "20-cushion vectorised evaluate"}
+    results: dict[str, Any] = {"baseline_s": base, "baseline": "20-cushion vectorised evaluate"}
     for name, func in cases.items():
-        t = _time(func, 1 if "ode" in name else repeat)
+        t = _time(func, 1 if "ode" in name or "lsoda" in name else repeat)
         results[name] = {"seconds": t, "ratio_to_baseline": t / base}
-    print(json.dumps(results, indent=2))
+    return results
+
+
+def storage(quick: bool) -> dict[str, Any]:
+    """Sizes and times of the results files for the study's eight runs (cruise, constant,
+    linear, S-curve x accelerating, braking; 7-DOF, 15 s at 1 ms), built as the study builds
+    them; ``--quick``: two of them, 2 s long."""
+    import xarray as xr
+
+    import podsim.api
+    import podsim.maneuvers
+    from podsim.analysis.export import combine, csv_text, to_netcdf, write_results
+    from podsim.analysis.maneuvers import DEFAULT
+
+    model = podsim.api.linear_model("industrial-pod", "7dof")
+    kinds = ("constant",) if quick else ("cruise", "constant", "linear", "scurve")
+    t_end = 2.0 if quick else 15.0
+    runs = {}
+    for braking in (False, True):
+        for kind in kinds:
+            p = podsim.maneuvers.standard(kind, DEFAULT.mean_accel, DEFAULT.duration, braking)
+            runs[p.name] = podsim.simulate(model, p, t_end=t_end)
+    folder = Path(tempfile.mkdtemp(prefix="podsim-store-"))
+    one = runs["braking-constant"]
+    files: dict[str, Callable[[Path], object]] = {
+        "netCDF-3, every trace (the earlier writer)": lambda f: to_netcdf(combine(runs), f),
+        **{f"write_results keep={k}": (lambda f, k=k: write_results(runs, f, keep=k))
+           for k in ("summary", "signals", "full")},
+        **{f"csv_text keep={k}, one run": (lambda f, k=k: f.write_text(csv_text(one, keep=k)))
+           for k in ("summary", "signals", "full")},
+    }
+    rows: dict[str, dict[str, float]] = {}
+    try:
+        for n, (name, write) in enumerate(files.items()):
+            path = folder / f"{n}.{'csv' if 'csv' in name else 'nc'}"
+            t0 = time.perf_counter()
+            write(path)
+            took = time.perf_counter() - t0
+            row = {"MB": path.stat().st_size / 1e6, "write_s": took}
+            if path.suffix == ".nc":
+                t0 = time.perf_counter()
+                with xr.open_dataset(path) as ds:
+                    ds.load()
+                row["open_and_load_s"] = time.perf_counter() - t0
+            rows[name] = row
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+    return {"runs": list(runs), "t_end_s": t_end, "samples": one.sizes["time"],
+            "in_memory_MB": sum(ds.nbytes for ds in runs.values()) / 1e6, "files": rows}
+
+
+def markdown(data: dict[str, Any]) -> str:
+    st = data["startup"]
+    trees = list(st["rows"])
+    head = ["operation", *(f"{t} [s]" for t in trees)]
+    if "before" in trees:
+        head.append("after / before")
+    lines = [f"Start-up and load times: median of {st['runs']} fresh processes "
+             f"(warm: median of {st['warm_repeats']} calls); load average "
+             f"{st['loadavg_start'][0]:.2f} at the start, {st['loadavg_end'][0]:.2f} at the end "
+             f"({data['machine']['cpus']} CPUs).", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for row in st["rows"]["after"]:
+        cells = [row, *(f"{st['rows'][t].get(row, float('nan')):.3f}" for t in trees)]
+        if "before" in trees:
+            cells.append(f"{st['rows']['after'][row] / st['rows']['before'][row]:.2f}")
+        lines.append("| " + " | ".join(cells) + " |")
+    sto = data["storage"]
+    lines += ["", f"Results files: {len(sto['runs'])} runs of {sto['samples']} samples "
+              f"({sto['in_memory_MB']:.1f} MB in memory); CSV: the braking-constant run.", "",
+              "| file | MB | write [s] | open and load [s] |", "|---|---|---|---|"]
+    for name, row in sto["files"].items():
+        read = f"{row['open_and_load_s']:.3f}" if "open_and_load_s" in row else "-"
+        lines.append(f"| {name} | {row['MB']:.3f} | {row['write_s']:.3f} | {read} |")
+    comp = data["compute"]
+    lines += ["", f"Compute (in-process; baseline: {comp['baseline']}, "
+              f"{comp['baseline_s'] * 1e6:.1f} us)", "",
+              "| case | seconds | ratio to baseline |", "|---|---|---|"]
+    for name, value in comp.items():
+        if isinstance(value, dict):
+            lines.append(f"| {name} | {value['seconds']:.4g} | {value['ratio_to_baseline']:.4g} |")
+    return "\n".join(lines) + "\n"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--quick", action="store_true",
+                        help="smoke run: one process per row, no 'before' tree, fewer repeats")
+    parser.add_argument("--before", default=BEFORE,
+                        help=f"commit to compare the start-up times with (default {BEFORE})")
+    parser.add_argument("--no-before", action="store_true", help="skip the 'before' column")
+    parser.add_argument("--runs", type=int, default=7, help="processes per start-up row")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="JSON results file (default benchmarks/results.json; none with "
+                             "--quick)")
+    args = parser.parse_args()
+    runs = 1 if args.quick else args.runs
+    trees = {"after": ROOT / "src"}
+    before_src = None if (args.quick or args.no_before) else _checkout(args.before)
+    note = None
+    if before_src is not None:
+        trees = {"before": before_src, "after": ROOT / "src"}
+    elif not (args.quick or args.no_before):
+        note = f"commit {args.before} not in this clone's history: no 'before' column"
+        print(note, file=sys.stderr)
+    try:
+        data: dict[str, Any] = {
+            "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
+                        "platform": platform.platform()},
+            "before": None if before_src is None else args.before,
+            "startup": startup(trees, runs, 2 if args.quick else 5),
+            "storage": storage(args.quick),
+            "compute": compute(args.quick),
+        }
+    finally:
+        if before_src is not None:
+            shutil.rmtree(before_src.parent, ignore_errors=True)
+    if note:
+        data["note"] = note
+    out = args.out if args.out is not None else (None if args.quick else HERE / "results.json")
+    if out is not None:
+        out.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    sys.stdout.write(markdown(data))
 
 
 if __name__ == "__main__":
