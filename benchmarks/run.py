@@ -24,6 +24,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import shutil
 import statistics
 import subprocess
@@ -43,29 +44,30 @@ BEFORE = "ed431dd"
 
 #: The script of the in-process rows: the same user-visible calls run in both trees (the
 #: public names ``podsim.load``, ``podsim.size``, ``podsim.solve_equilibrium`` and
-#: ``Design.replace`` exist in both). It prints the cold time of each step and warm medians.
+#: ``Design.replace`` exist in both). It prints, for each step, [wall, CPU] seconds of its
+#: first call (cold) and the medians of REPEAT later calls (warm).
 OPERATIONS = r"""
 import json, statistics, time
-t = time.perf_counter
-out = {}
-t0 = t(); import podsim; out["import podsim"] = t() - t0
-t0 = t(); intent = podsim.load("industrial-pod"); out["podsim.load('industrial-pod')"] = t() - t0
-t0 = t(); design = podsim.size(intent); out["podsim.size(intent)"] = t() - t0
-t0 = t(); other = design.replace({"operating.speed": 300.0})
-out["design.replace({'operating.speed': 300.0})"] = t() - t0
-t0 = t(); eq = podsim.solve_equilibrium(design); out["podsim.solve_equilibrium(design)"] = t() - t0
+def timed(call):
+    w, c = time.perf_counter(), time.process_time()
+    value = call()
+    return value, [time.perf_counter() - w, time.process_time() - c]
+cold = {}
+podsim, cold["import podsim"] = timed(lambda: __import__("podsim"))
+intent, cold["podsim.load('industrial-pod')"] = timed(lambda: podsim.load("industrial-pod"))
+design, cold["podsim.size(intent)"] = timed(lambda: podsim.size(intent))
 calls = {"podsim.load('industrial-pod')": lambda: podsim.load("industrial-pod"),
          "podsim.size(intent)": lambda: podsim.size(intent),
          "design.replace({'operating.speed': 300.0})":
              lambda: design.replace({"operating.speed": 300.0}),
          "podsim.solve_equilibrium(design)": lambda: podsim.solve_equilibrium(design)}
+for name in list(calls)[2:]:
+    _, cold[name] = timed(calls[name])
 warm = {}
 for name, call in calls.items():
-    runs = []
-    for _ in range(REPEAT):
-        t0 = t(); call(); runs.append(t() - t0)
-    warm[name] = statistics.median(runs)
-print(json.dumps({"cold": out, "warm": warm}))
+    runs = [timed(call)[1] for _ in range(REPEAT)]
+    warm[name] = [statistics.median(r[0] for r in runs), statistics.median(r[1] for r in runs)]
+print(json.dumps({"cold": cold, "warm": warm}))
 """
 
 #: Whole processes, timed from outside: (row name, arguments after the interpreter).
@@ -94,24 +96,19 @@ def _env(src: Path) -> dict[str, str]:
     return env
 
 
-def _wall(src: Path, args: list[str], cwd: Path) -> float:
+def _run(src: Path, args: list[str], cwd: Path) -> tuple[list[float], str]:
+    """[wall, CPU] seconds of one process (CPU: user + system, its children included) and
+    what it printed."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     res = subprocess.run([sys.executable, *args], env=_env(src), cwd=cwd, capture_output=True,
                          text=True, timeout=600, check=False)
-    took = time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if res.returncode != 0:
-        raise RuntimeError(f"{' '.join(args)} failed with {src}:\n{res.stderr[-2000:]}")
-    return took
-
-
-def _operations(src: Path, cwd: Path, repeat: int) -> dict[str, dict[str, float]]:
-    code = OPERATIONS.replace("REPEAT", str(repeat))
-    res = subprocess.run([sys.executable, "-c", code], env=_env(src), cwd=cwd,
-                         capture_output=True, text=True, timeout=600, check=False)
-    if res.returncode != 0:
-        raise RuntimeError(f"the operations script failed with {src}:\n{res.stderr[-2000:]}")
-    data: dict[str, dict[str, float]] = json.loads(res.stdout.strip().splitlines()[-1])
-    return data
+        raise RuntimeError(f"{' '.join(args)[:200]} failed with {src}:\n{res.stderr[-2000:]}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return [wall, cpu], res.stdout
 
 
 def _checkout(rev: str) -> Path | None:
@@ -132,28 +129,30 @@ def _checkout(rev: str) -> Path | None:
 
 
 def startup(trees: dict[str, Path], runs: int, repeat: int) -> dict[str, Any]:
-    """Median start-up and load times per tree, the trees' runs interleaved so that a change
-    in the machine's load falls on both alike."""
+    """Median [wall, CPU] start-up and load times per tree and row; the trees' processes
+    interleaved so that a change in the machine's load falls on both alike."""
     cwd = Path(tempfile.mkdtemp(prefix="podsim-bench-"))  # no stray files, no local imports
-    walls: dict[str, dict[str, list[float]]] = {t: {n: [] for n, _ in PROCESSES} for t in trees}
-    ops: dict[str, list[dict[str, dict[str, float]]]] = {t: [] for t in trees}
+    samples: dict[str, dict[str, list[list[float]]]] = {t: {} for t in trees}
+    code = OPERATIONS.replace("REPEAT", str(repeat))
     load_start = os.getloadavg()
-    for _ in range(runs):
-        for tree, src in trees.items():
-            for name, args in PROCESSES:
-                walls[tree][name].append(_wall(src, args, cwd))
-            ops[tree].append(_operations(src, cwd, repeat))
+    try:
+        for _ in range(runs):
+            for tree, src in trees.items():
+                for name, args in PROCESSES:
+                    samples[tree].setdefault(f"{name} [process]", []).append(
+                        _run(src, args, cwd)[0])
+                printed = json.loads(_run(src, ["-c", code], cwd)[1].strip().splitlines()[-1])
+                for phase in ("cold", "warm"):
+                    for name, pair in printed[phase].items():
+                        samples[tree].setdefault(f"{name} [{phase}]", []).append(pair)
+    finally:
+        shutil.rmtree(cwd, ignore_errors=True)
     load_end = os.getloadavg()
-    out: dict[str, Any] = {"runs": runs, "warm_repeats": repeat,
-                           "loadavg_start": load_start, "loadavg_end": load_end, "rows": {}}
-    for tree in trees:
-        rows: dict[str, float] = {f"{n} [process wall]": statistics.median(v)
-                                  for n, v in walls[tree].items()}
-        for phase in ("cold", "warm"):
-            for name in ops[tree][0][phase]:
-                rows[f"{name} [{phase}]"] = statistics.median(r[phase][name] for r in ops[tree])
-        out["rows"][tree] = rows
-    return out
+    rows = {tree: {name: [statistics.median(p[0] for p in pairs),
+                          statistics.median(p[1] for p in pairs)]
+                   for name, pairs in by_name.items()} for tree, by_name in samples.items()}
+    return {"runs": runs, "warm_repeats": repeat, "loadavg_start": load_start,
+            "loadavg_end": load_end, "columns": ["wall_s", "cpu_s"], "rows": rows}
 
 
 def compute(quick: bool) -> dict[str, Any]:
@@ -254,18 +253,22 @@ def storage(quick: bool) -> dict[str, Any]:
 def markdown(data: dict[str, Any]) -> str:
     st = data["startup"]
     trees = list(st["rows"])
-    head = ["operation", *(f"{t} [s]" for t in trees)]
-    if "before" in trees:
-        head.append("after / before")
+    both = "before" in trees
+    head = ["operation", *(f"{t} wall [s]" for t in trees)]
+    head += ["after / before (wall)"] if both else []
+    head += [f"{t} CPU [s]" for t in trees]
+    head += ["after / before (CPU)"] if both else []
     lines = [f"Start-up and load times: median of {st['runs']} fresh processes "
-             f"(warm: median of {st['warm_repeats']} calls); load average "
-             f"{st['loadavg_start'][0]:.2f} at the start, {st['loadavg_end'][0]:.2f} at the end "
-             f"({data['machine']['cpus']} CPUs).", "",
+             f"(warm: median of {st['warm_repeats']} calls); load average (1 min) "
+             f"{st['loadavg_start'][0]:.2f} at the start, {st['loadavg_end'][0]:.2f} at the end, "
+             f"{data['machine']['cpus']} CPUs.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for row in st["rows"]["after"]:
-        cells = [row, *(f"{st['rows'][t].get(row, float('nan')):.3f}" for t in trees)]
-        if "before" in trees:
-            cells.append(f"{st['rows']['after'][row] / st['rows']['before'][row]:.2f}")
+    for row, after in st["rows"]["after"].items():
+        cells = [row]
+        for k in (0, 1):
+            cells += [f"{st['rows'][t][row][k]:.3f}" for t in trees]
+            if both:
+                cells.append(f"{after[k] / st['rows']['before'][row][k]:.2f}")
         lines.append("| " + " | ".join(cells) + " |")
     sto = data["storage"]
     lines += ["", f"Results files: {len(sto['runs'])} runs of {sto['samples']} samples "
