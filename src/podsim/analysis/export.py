@@ -63,7 +63,8 @@ RUN_ATTRS = ("profile", "direction", "mean_accel_m_s2", "duration_s", "solver", 
 #: Attributes whose value is a JSON text.
 JSON_ATTRS = ("settings", "profile_settings", "profile_knots", "operating_point", "signals")
 _RUN_UNITS = {"mean_accel_m_s2": "m/s^2", "duration_s": "s", "touchdown_time_s": "s"}
-#: zlib level: 4 is within 0.4 % of level 9's size on the study's runs at a third less time.
+#: zlib level. On the study's runs (every trace) 4 gave the smallest file, 38.0 MB; 6 and 9 no
+#: smaller at ~10 % more CPU time, 1 a 4 % larger one.
 COMPLEVEL = 4
 #: Samples per chunk along time: 4096 (4 s at 1 ms), 0.2-0.9 MB per chunk of a 7-DOF run.
 CHUNK_SAMPLES = 4096
