@@ -19,3 +19,6 @@ GAMMA_AIR: float = 1.4
 SUTHERLAND_MU_REF: float = 1.716e-5
 SUTHERLAND_T_REF: float = 273.15
 SUTHERLAND_S: float = 110.4
+#: Hyperloop Alpha's air budget for the cushions [kg/s] (Musk 2013, passenger-plus-vehicle
+#: capsule): the yardstick the sizing report and the equilibrium compare the air flow with.
+ALPHA_AIR_BUDGET: float = 0.2

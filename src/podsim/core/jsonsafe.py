@@ -11,8 +11,9 @@ import numpy as np
 
 
 def plain(value: Any) -> Any:
-    """A copy with plain Python types: arrays become lists, numpy scalars Python numbers, and
-    non-finite floats None (JSON has no NaN or infinity)."""
+    """A copy with plain Python types: arrays become lists, numpy scalars Python numbers,
+    non-finite floats None (JSON has no NaN or infinity), and an object with a ``to_dict()``
+    method (a typed result) its dict."""
     if isinstance(value, dict):
         return {str(k): plain(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
@@ -26,6 +27,9 @@ def plain(value: Any) -> Any:
     if isinstance(value, float | np.floating):
         f = float(value)
         return f if math.isfinite(f) else None
+    to_dict = getattr(value, "to_dict", None)
+    if callable(to_dict) and not isinstance(value, type):
+        return plain(to_dict())
     return value
 
 
