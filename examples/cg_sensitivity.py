@@ -21,10 +21,9 @@ def main() -> None:
         except SolverError as exc:
             print(f"{shift:12.2f}  no equilibrium: {exc}")
             break
-        data = eq.to_dict()
         gap = min(c.gap for c in eq.cushions)
         print(f"{shift:12.2f} {eq.pitch * 1e6:13.2f} {gap * 1e3:13.4f} "
-              f"{data['eds_load_share']:10.4f}")
+              f"{eq.eds_load_share:10.4f}")
 
 
 if __name__ == "__main__":

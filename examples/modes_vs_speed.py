@@ -26,7 +26,7 @@ def main() -> None:
         result = podsim.modes(podsim.linear_model(eq, "7dof"))
         body = [m for m in result.modes if "heave–pitch" in m.description]
         front = max(result.modes, key=lambda m: m.energy["front_heave"])
-        share = eq.to_dict()["eds_load_share"]
+        share = eq.eds_load_share
         print(f"{speed:11.1f} {share:9.3f} {eq.magnets[0].damping:13.4g} "
               f"{' / '.join(f'{m.frequency_hz:.3f}' for m in body):>17} "
               f"{front.frequency_hz:18.3f} {front.damping_ratio:7.4f}")

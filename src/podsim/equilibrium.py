@@ -24,119 +24,216 @@ import numpy as np
 from podsim.assembly.elements import Elements, elements
 from podsim.assembly.feasibility import levitation_problems
 from podsim.assembly.statics import array_static, cushion_states, cushion_warnings
-from podsim.core.constants import G0
+from podsim.core.constants import ALPHA_AIR_BUDGET, G0
 from podsim.core.errors import DesignError, SolverError
+from podsim.core.kinds import ElementKind
 from podsim.core.provenance import podsim_version
+from podsim.core.results import HIDDEN, Result, derived, note, quantity
 from podsim.design.io import design_hash
 from podsim.design.schema import Design
 
+_X = "ahead of the CG (x forward)"
+_Y = "to the left of the CG (y left)"
+
 
 @dataclass(frozen=True)
-class ElementResult:
-    """One element at the equilibrium: position from the CG, gap, force and linearisation.
+class CushionResult(Result):
+    """One air cushion at the equilibrium: where it is, its gap, force and linearisation, and
+    the state of its air flow."""
 
-    For a magnet array ``force`` is the EDS lift on the array; its link passes
-    ``force - array weight`` (``extra["link_force_N"]``) to the body.
+    kind: ElementKind = field(default=ElementKind.CUSHION, init=False,
+                              metadata={"doc": "the element kind"})
+    name: str = field(metadata=note("the cushion's name in the design"))
+    pad: str = field(metadata=note("the pad type it uses (a key of the design's pads)"))
+    x: float = field(metadata=quantity("m", f"position {_X}"))
+    y: float = field(metadata=quantity("m", f"position {_Y}"))
+    gap: float = field(metadata=quantity("m", "gap to the guideway"))
+    force: float = field(metadata=quantity("N", "lift on the body, + up"))
+    stiffness: float = field(metadata=quantity("N/m", "-dF/dgap of the cushion"))
+    damping: float = field(
+        metadata=quantity("N s/m", "squeeze-film damping, or the design's value"))
+    damping_source: str = field(metadata=note("'model' (the pad's force law) or 'design' (given)"))
+    mass_flow: float = field(metadata=quantity("kg/s", "air mass flow through the cushion"))
+    pressures: dict[str, float] = field(
+        metadata=quantity("Pa", "the pad's named internal absolute pressures"))
+    exit_mach: float = field(metadata=quantity("1", "Mach number of the flow at the exit"))
+    knudsen: float = field(metadata=quantity("1", "Knudsen number of the gap"))
+    indicators: dict[str, float] = field(
+        metadata=note("further indicators of the pad's force law, SI, as the law names them "
+                      "(e.g. 'gap_ratio', 'pressure_time_constant' in s)"))
+
+
+@dataclass(frozen=True)
+class ArrayResult(Result):
+    """One Inductrack magnet array at the equilibrium: its EDS lift and linearisation and the
+    static state of its share of the module link.
+
+    ``force`` is the EDS lift on the array; the link passes ``link_force`` = ``force`` minus the
+    array's weight to the body, so the body's balance uses ``force``, the array hanging on its
+    link in equilibrium.
     """
 
-    name: str
-    kind: str  # "cushion" | "magnet"
-    x: float
-    y: float
-    gap: float
-    force: float  # vertical, + up [N]
-    stiffness: float  # -dF/dgap of the element itself [N/m]
-    damping: float  # [N s/m]
-    extra: dict[str, Any] = field(default_factory=dict)
+    kind: ElementKind = field(default=ElementKind.MAGNET, init=False,
+                              metadata={"doc": "the element kind"})
+    name: str = field(metadata=note("the array's name in the design"))
+    module: str = field(metadata=note("the magnet module it belongs to"))
+    x: float = field(metadata=quantity("m", f"position of its module's attachment {_X}"))
+    y: float = field(metadata=quantity("m", f"position {_Y}"))
+    gap: float = field(metadata=quantity("m", "magnetic gap to the track"))
+    force: float = field(metadata=quantity("N", "EDS lift on the array, + up"))
+    stiffness: float = field(metadata=quantity("N/m", "-dF/dgap of the EDS lift alone"))
+    damping: float = field(
+        metadata=quantity("N s/m", "EDS damping (negative above the transition speed)"))
+    drag: float = field(metadata=quantity("N", "magnetic drag"))
+    link_deflection: float = field(
+        metadata=quantity("m", "static deflection of its share of the module link"))
+    link_force: float = field(
+        metadata=quantity("N", "force the link passes to the body (lift - array weight)"))
+    series_stiffness: float = field(metadata=quantity("N/m", "link and EDS springs in series"))
+    transition_speed: float = field(
+        metadata=quantity("m/s", "speed where the EDS lift is half its limit"))
+    lift_to_drag: float = field(metadata=quantity("1", "EDS lift / drag"))
 
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "kind": self.kind,
-            "x_m": self.x,
-            "y_m": self.y,
-            "gap_m": self.gap,
-            "force_N": self.force,
-            "stiffness_N_per_m": self.stiffness,
-            "damping_N_s_per_m": self.damping,
-            **self.extra,
-        }
+
+#: An element of the equilibrium.
+ElementResult = CushionResult | ArrayResult
 
 
 @dataclass(frozen=True)
-class Equilibrium:
-    design: Design
-    parts: Elements
-    heave: float
-    pitch: float
-    roll: float
-    residual: np.ndarray  # [force N, pitch moment N m, roll moment N m]
-    iterations: int
-    cushions: list[ElementResult]
-    magnets: list[ElementResult]
-    warnings: list[str]
-    settings: dict[str, float | int] = field(default_factory=dict)
+class PadSummary(Result):
+    """The cushions of one pad type at the equilibrium: supply pressure and the range of each
+    internal pressure over its cushions."""
 
-    @property
-    def weight(self) -> float:
-        return self.parts.mass.mass * G0
+    name: str = field(metadata=note("the pad type (a key of the design's pads)"))
+    supply_pressure: float = field(metadata=quantity("Pa", "absolute supply pressure"))
+    pressure_min: dict[str, float] = field(
+        metadata=quantity("Pa", "smallest of each internal pressure"))
+    pressure_max: dict[str, float] = field(
+        metadata=quantity("Pa", "largest of each internal pressure"))
+    pressure_mean: dict[str, float] = field(
+        metadata=quantity("Pa", "mean of each internal pressure"))
+
+
+@dataclass(frozen=True)
+class ModuleSummary(Result):
+    """A magnet module's arrays: their length and summed mass."""
+
+    name: str = field(metadata=note("the module's name in the design"))
+    array_length: float = field(metadata=quantity("m", "length of each of its arrays"))
+    mass: float = field(metadata=quantity("kg", "summed mass of its arrays"))
+
+
+@dataclass(frozen=True)
+class Equilibrium(Result):
+    """The static trim of a design with its elements linearised there (see the module
+    docstring). ``residual`` is the unbalance left by the solver: [force N, pitch moment N m,
+    roll moment N m]."""
+
+    design: Design = field(metadata=HIDDEN)
+    parts: Elements = field(metadata=HIDDEN)
+    heave: float = field(
+        metadata=quantity("m", "heave of the body from its reference position, + up"))
+    pitch: float = field(metadata=quantity("rad", "pitch, + nose down"))
+    roll: float = field(metadata=quantity("rad", "roll, + right side down"))
+    residual: np.ndarray = field(
+        metadata=quantity(("N", "N m", "N m"), "unbalance left: force, pitch moment, roll moment"))
+    iterations: int = field(metadata=note("Newton iterations taken"))
+    cushions: list[CushionResult] = field(metadata=note("every cushion"))
+    magnets: list[ArrayResult] = field(metadata=note("every magnet array"))
+    warnings: list[str] = field(metadata=note("what the force laws flag at the trim"))
+    settings: dict[str, float | int] = field(default_factory=dict,
+                                             metadata=note("the solver's tolerance and iteration "
+                                                           "limit"))
 
     @property
     def elements(self) -> list[ElementResult]:
-        return self.cushions + self.magnets
+        """Cushions, then magnet arrays."""
+        return [*self.cushions, *self.magnets]
 
-    def to_dict(self) -> dict[str, Any]:
-        mp = self.parts.mass
-        eds = sum(m.force for m in self.magnets)
-        flow = sum(c.extra["mass_flow_kg_s"] for c in self.cushions)
-        pads: dict[str, Any] = {}
+    @derived(doc="the design's name")
+    def design_name(self) -> str:
+        return self.design.name
+
+    @derived(doc="SHA-256 of the design's canonical form")
+    def design_sha256(self) -> str:
+        return design_hash(self.design)
+
+    @derived(doc="the podsim that computed it")
+    def podsim_version(self) -> str:
+        return podsim_version()
+
+    @derived("kg", "total mass")
+    def mass(self) -> float:
+        return float(self.parts.mass.mass)
+
+    @derived("N", "weight m g0")
+    def weight(self) -> float:
+        return float(self.parts.mass.mass * G0)
+
+    @derived("m", "centre of gravity in the design frame")
+    def cg(self) -> dict[str, float]:
+        return dict(zip("xyz", map(float, self.parts.mass.cg), strict=True))
+
+    @derived("kg m^2", "principal moments of inertia about the CG")
+    def inertia(self) -> dict[str, float]:
+        return dict(zip(("xx", "yy", "zz"), map(float, self.parts.mass.inertia), strict=True))
+
+    @derived("m/s", "operating speed")
+    def speed(self) -> float:
+        return float(self.parts.speed)
+
+    @derived("1", "|force residual| / weight")
+    def residual_over_weight(self) -> float:
+        return float(abs(self.residual[0]) / self.weight)
+
+    @derived("N", "summed cushion lift")
+    def cushion_force(self) -> float:
+        return float(sum(c.force for c in self.cushions))
+
+    @derived("N", "summed EDS lift")
+    def eds_force(self) -> float:
+        return float(sum(m.force for m in self.magnets))
+
+    @derived("1", "EDS lift / weight")
+    def eds_load_share(self) -> float:
+        return self.eds_force / self.weight
+
+    @derived("kg/s", "summed air mass flow of the cushions")
+    def air_mass_flow(self) -> float:
+        return float(sum(c.mass_flow for c in self.cushions))
+
+    @derived("kg/s", "Hyperloop Alpha's air budget, the yardstick for the flow")
+    def air_budget(self) -> float:
+        return ALPHA_AIR_BUDGET
+
+    @derived("1", "air mass flow / Hyperloop Alpha's budget")
+    def air_flow_over_budget(self) -> float:
+        return self.air_mass_flow / ALPHA_AIR_BUDGET
+
+    @derived("m/s", "EDS transition speed of the first array (None without arrays)")
+    def transition_speed(self) -> float | None:
+        return self.magnets[0].transition_speed if self.magnets else None
+
+    @derived(doc="per pad type: supply pressure and the range of its internal pressures")
+    def pads(self) -> list[PadSummary]:
+        groups: dict[str, tuple[float, dict[str, list[float]]]] = {}
         for c, el in zip(self.cushions, self.parts.cushions, strict=True):
-            entry = pads.setdefault(el.pad, {"supply_pressure_Pa": el.supply_pressure,
-                                             "pressures_Pa": {}})
-            for key, value in c.extra["pressures_Pa"].items():
-                entry["pressures_Pa"].setdefault(key, []).append(value)
-        for entry in pads.values():
-            entry["pressures_Pa"] = {
-                k: {"min": min(v), "max": max(v), "mean": float(np.mean(v))}
-                for k, v in entry["pressures_Pa"].items()
-            }
-        by_module: dict[str, dict[str, float]] = {}
-        for mel in self.parts.magnets:
-            mod = by_module.setdefault(mel.module, {"array_length_m": mel.length, "mass_kg": 0.0})
-            mod["mass_kg"] += mel.mass
-        return {
-            "podsim_version": podsim_version(),
-            "design": {"name": self.design.name, "sha256": design_hash(self.design)},
-            "mass_kg": mp.mass,
-            "weight_N": self.weight,
-            "cg_design_frame_m": {"x": mp.cg[0], "y": mp.cg[1], "z": mp.cg[2]},
-            "inertia_kg_m2": {"xx": mp.inertia[0], "yy": mp.inertia[1], "zz": mp.inertia[2]},
-            "speed_m_s": self.parts.speed,
-            "heave_m": self.heave,
-            "pitch_rad": self.pitch,
-            "roll_rad": self.roll,
-            "residual": {
-                "force_N": self.residual[0],
-                "pitch_moment_N_m": self.residual[1],
-                "roll_moment_N_m": self.residual[2],
-                "force_over_weight": abs(self.residual[0]) / self.weight,
-            },
-            "iterations": self.iterations,
-            "settings": dict(self.settings),
-            "pads": pads,
-            "air_mass_flow_kg_s": flow,
-            "air_budget_kg_s": 0.2,
-            "air_flow_over_budget": flow / 0.2,
-            "cushion_force_N": sum(c.force for c in self.cushions),
-            "eds_force_N": eds,
-            "eds_load_share": eds / self.weight,
-            "modules": by_module,
-            "transition_speed_m_s": (
-                self.magnets[0].extra["transition_speed_m_s"] if self.magnets else None
-            ),
-            "elements": [e.to_dict() for e in self.elements],
-            "warnings": list(self.warnings),
-        }
+            _, found = groups.setdefault(el.pad, (el.supply_pressure, {}))
+            for key, value in c.pressures.items():
+                found.setdefault(key, []).append(value)
+        return [PadSummary(name, float(supply), {k: min(v) for k, v in found.items()},
+                           {k: max(v) for k, v in found.items()},
+                           {k: float(np.mean(v)) for k, v in found.items()})
+                for name, (supply, found) in groups.items()]
+
+    @derived(doc="per magnet module: array length and summed array mass")
+    def modules(self) -> list[ModuleSummary]:
+        by: dict[str, tuple[float, float]] = {}
+        for m in self.parts.magnets:
+            length, mass = by.get(m.module, (m.length, 0.0))
+            by[m.module] = (length, mass + m.mass)
+        return [ModuleSummary(name, float(length), float(mass))
+                for name, (length, mass) in by.items()]
 
 
 def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[Any]]:
@@ -148,7 +245,7 @@ def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, li
         rows.append(parts.row(c.x, c.y))
         forces.append(float(st.lift))
         stiff.append(float(st.stiffness))
-        states.append(("cushion", gap, st))
+        states.append((gap, st))
     for m in parts.magnets:
         row = parts.row(m.x, m.y)
         e, mst = array_static(m, float(row @ q), parts.speed)
@@ -156,7 +253,7 @@ def _balance(parts: Elements, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, li
         rows.append(row)
         forces.append(float(mst.lift))
         stiff.append(km * m.link_stiffness / (km + m.link_stiffness))
-        states.append(("magnet", float(m.ref_gap + row @ q + e), mst, e))
+        states.append((float(m.ref_gap + row @ q + e), mst, e))
     J = np.array(rows)
     F = np.array(forces)
     weight = parts.mass.mass * G0
@@ -216,26 +313,27 @@ def _newton(design: Design, parts: Elements, tol: float, max_iter: int) -> Equil
 
 def _result(design: Design, parts: Elements, q: np.ndarray, residual: np.ndarray, iters: int,
             states: list[Any]) -> Equilibrium:
-    cushions, magnets = [], []
     warnings = cushion_warnings(parts, q)
     n_c = len(parts.cushions)
-    for c, (_, gap, st) in zip(parts.cushions, states[:n_c], strict=True):
-        damping = c.damping_override if c.damping_override is not None else float(st.damping)
-        cushions.append(ElementResult(
-            c.name, "cushion", c.x, c.y, gap, float(st.lift), float(st.stiffness), damping,
-            {"pad": c.pad, "mass_flow_kg_s": float(st.mass_flow),
-             "pressures_Pa": {k: float(v) for k, v in st.pressures.items()},
-             "exit_mach": float(st.exit_mach), "knudsen": float(st.knudsen),
-             "indicators": {k: float(v) for k, v in st.indicators.items()},
-             "damping_source": "design" if c.damping_override is not None else "model"}))
-    for m, (_, gap, st, e) in zip(parts.magnets, states[n_c:], strict=True):
+    cushions = []
+    for c, (gap, st) in zip(parts.cushions, states[:n_c], strict=True):
+        given = c.damping_override is not None
+        cushions.append(CushionResult(
+            name=c.name, pad=c.pad, x=c.x, y=c.y, gap=gap, force=float(st.lift),
+            stiffness=float(st.stiffness),
+            damping=c.damping_override if c.damping_override is not None else float(st.damping),
+            damping_source="design" if given else "model", mass_flow=float(st.mass_flow),
+            pressures={k: float(v) for k, v in st.pressures.items()},
+            exit_mach=float(st.exit_mach), knudsen=float(st.knudsen),
+            indicators={k: float(v) for k, v in st.indicators.items()}))
+    magnets = []
+    for m, (gap, st, e) in zip(parts.magnets, states[n_c:], strict=True):
         km = float(st.stiffness)
-        magnets.append(ElementResult(
-            m.name, "magnet", m.x, m.y, gap, float(st.lift), km, float(st.damping),
-            {"module": m.module, "link_deflection_m": e, "drag_N": float(st.drag),
-             "link_force_N": float(st.lift) - m.mass * G0,
-             "series_stiffness_N_per_m": km * m.link_stiffness / (km + m.link_stiffness),
-             "transition_speed_m_s": float(st.transition_speed),
-             "lift_to_drag": float(st.lift_to_drag)}))
+        magnets.append(ArrayResult(
+            name=m.name, module=m.module, x=m.x, y=m.y, gap=gap, force=float(st.lift),
+            stiffness=km, damping=float(st.damping), drag=float(st.drag),
+            link_deflection=float(e), link_force=float(st.lift) - m.mass * G0,
+            series_stiffness=km * m.link_stiffness / (km + m.link_stiffness),
+            transition_speed=float(st.transition_speed), lift_to_drag=float(st.lift_to_drag)))
     return Equilibrium(design, parts, float(q[0]), float(q[1]), float(q[2]), residual, iters,
                        cushions, magnets, warnings)

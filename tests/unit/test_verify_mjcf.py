@@ -161,7 +161,7 @@ def test_the_3dof_magnet_is_the_link_and_eds_in_series(eq: Equilibrium) -> None:
     magnets = [e for e in desc.elements if e.kind == "magnet"]
     assert len(magnets) == len(eq.magnets)
     for el, res in zip(magnets, eq.magnets, strict=True):
-        mod = next(x for x in eq.design.modules if x.name == res.extra["module"])
+        mod = next(x for x in eq.design.modules if x.name == res.module)
         n = sum(1 for g in eq.design.magnets if g.module == mod.name)
         k_l = mod.links.vertical_stiffness / n
         assert 1 / el.stiffness == pytest.approx(1 / res.stiffness + 1 / k_l, rel=1e-14)

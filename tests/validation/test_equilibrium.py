@@ -19,23 +19,25 @@ def eq(design: Design) -> Equilibrium:
 
 
 def _resultants(data: dict) -> tuple[float, float, float]:
-    els = data["elements"]
-    f = sum(e["force_N"] for e in els)
-    my = -sum(e["x_m"] * e["force_N"] for e in els)
-    mx = sum(e["y_m"] * e["force_N"] for e in els)
+    """Force and moments from the exported equilibrium (what ``podsim equilibrium --json``
+    prints), so the balance is checked on the numbers a user gets."""
+    els = data["cushions"] + data["magnets"]
+    f = sum(e["force"] for e in els)
+    my = -sum(e["x"] * e["force"] for e in els)
+    mx = sum(e["y"] * e["force"] for e in els)
     return f, my, mx
 
 
 def test_forces_and_moments_balance(eq: Equilibrium) -> None:
     data = eq.to_dict()
     f, my, mx = _resultants(data)
-    w = data["weight_N"]
+    w = data["weight"]
     # The issue's target: balance to 1e-9 of the weight (moments per metre of body length).
     length = eq.design.body.envelope.length
     assert abs(f - w) <= 1e-9 * w
     assert abs(my) <= 1e-9 * w * length
     assert abs(mx) <= 1e-9 * w * length
-    assert data["mass_kg"] == pytest.approx(26000.0, rel=1e-12)
+    assert data["mass"] == pytest.approx(26000.0, rel=1e-12)
     assert w == pytest.approx(26000.0 * G0, rel=1e-12)
 
 
@@ -46,7 +48,7 @@ def test_symmetric_design_does_not_roll(eq: Equilibrium) -> None:
 
 def test_links_carry_lift_minus_array_weight(eq: Equilibrium) -> None:
     for res, el in zip(eq.magnets, eq.parts.magnets, strict=True):
-        e = res.extra["link_deflection_m"]
+        e = res.link_deflection
         assert el.link_stiffness * e == pytest.approx(res.force - el.mass * G0, rel=1e-10)
         # and the force at the reported gap is the Post lift there
         lift = float(inductrack.lift(el.array, el.circuit, el.length, res.gap, eq.parts.speed))

@@ -150,13 +150,13 @@ def test_3dof_frequencies_follow_from_the_equilibrium_report(eq: Equilibrium) ->
     mp = eq.parts.mass
     heights = {m.name: m.z - mp.cg[2] for m in eq.design.modules}
     k = np.zeros((3, 3))
-    for e in data["elements"]:
+    for e in data["cushions"] + data["magnets"]:
         if e["kind"] == "cushion":
-            kk, z = e["stiffness_N_per_m"], -mp.cg[2]
+            kk, z = e["stiffness"], -mp.cg[2]
         else:
-            kk, z = e["series_stiffness_N_per_m"], heights[e["module"]]
+            kk, z = e["series_stiffness"], heights[e["module"]]
         # Lever arms in the equilibrium attitude: x + z theta, y - z phi (MODEL.md §1).
-        x, y = e["x_m"] + z * data["pitch_rad"], e["y_m"] - z * data["roll_rad"]
+        x, y = e["x"] + z * data["pitch"], e["y"] - z * data["roll"]
         row = np.array([1.0, -x, y])
         k += kk * np.outer(row, row)
     # Kinetic energy 1/2 w^T I w with the tensor's own (already negative) products.

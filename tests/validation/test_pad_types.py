@@ -101,5 +101,5 @@ def test_weight_is_carried_whatever_the_share(intent: Intent) -> None:
         assert isinstance(variant, Intent)
         eq = solve(size(variant))
         # The trim moves the magnet gaps a little off nominal: the share shifts by < 1 %.
-        assert eq.to_dict()["eds_load_share"] == pytest.approx(share, rel=0.01)
+        assert eq.eds_load_share == pytest.approx(share, rel=0.01)
         assert sum(e.force for e in eq.elements) == pytest.approx(26000 * G0, rel=1e-9)

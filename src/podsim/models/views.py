@@ -76,11 +76,11 @@ def _time_constants(eq: Equilibrium) -> dict[str, float]:
     kind: the cushion pressure time constant and the EDS circuit's L/R = 1/(k v_t) (MODEL.md §4)
     for both the bare EDS element and the link-and-magnet chain."""
     out = {}
-    taus = [c.extra.get("indicators", {}).get("pressure_time_constant") for c in eq.cushions]
+    taus = [t for c in eq.cushions if (t := c.indicators.get("pressure_time_constant")) is not None]
     taus = [t for t in taus if t is not None]
     if taus:
         out["cushion"] = float(max(taus))
-    lrs = [el.array.wavelength / (2 * np.pi * r.extra["transition_speed_m_s"])
+    lrs = [el.array.wavelength / (2 * np.pi * r.transition_speed)
            for el, r in zip(eq.parts.magnets, eq.magnets, strict=True)]
     if lrs:
         out["eds"] = out["magnet"] = float(max(lrs))
