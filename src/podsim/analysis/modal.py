@@ -11,8 +11,15 @@ have the same sign (body up while the nose goes down: node ahead of the CG), els
 
 Damped: the eigenvalues ``lambda`` of the first-order form ``[[0, I], [-M^-1 K, -M^-1 C]]``,
 matched one to one to the undamped modes by the mass-weighted modal assurance criterion of
-their displacement parts (Hungarian assignment), give ``f_n = |lambda| / 2 pi``,
-``f_d = Im(lambda) / 2 pi`` and ``zeta = -Re(lambda) / |lambda|`` (negative: the mode grows).
+their displacement parts (Hungarian assignment), give the damped natural frequency
+``|lambda| / 2 pi``, the damped oscillation frequency ``f_d = Im(lambda) / 2 pi`` and
+``zeta = -Re(lambda) / |lambda|`` (negative: the mode grows), so ``f_d = |lambda| sqrt(1 -
+zeta^2) / 2 pi`` exactly. With proportional damping (C a combination of M and K) ``|lambda|``
+is the undamped omega and ``f_d`` the textbook ``f sqrt(1 - zeta^2)``. podsim's C is not
+proportional: the cushions, the EDS arrays and the heavily damped links couple the modes, so
+``|lambda|`` differs from the undamped omega (about 0.1 % higher for the 4-DOF body heave) and
+``f_d`` may even exceed the undamped ``f``; compare ``f_d`` with the damped natural frequency,
+not with the undamped one.
 """
 
 from __future__ import annotations
@@ -25,7 +32,8 @@ import numpy as np
 from scipy.linalg import eig, eigh
 from scipy.optimize import linear_sum_assignment
 
-from podsim.core.jsonsafe import plain
+from podsim.core.kinds import ElementKind
+from podsim.core.results import HIDDEN, Result, derived, note, quantity
 from podsim.models.linear import LinearModel
 
 RIGID_TOL = 1e-9
@@ -38,58 +46,72 @@ _WORDS = {"body_": "body ", "front_": "front magnet ", "rear_": "rear magnet "}
 
 
 @dataclass(frozen=True)
-class Mode:
-    """One mode: undamped frequency [Hz], shape, energy shares, matched damped eigenvalue."""
+class Mode(Result):
+    """One mode: undamped frequency and shape, energy shares, the matched damped eigenvalue."""
 
-    number: int
-    frequency_hz: float
-    rigid: bool
-    shape: dict[str, float]
-    energy: dict[str, float]
-    damped_frequency_hz: float | None
-    damping_ratio: float | None
-    mac: float | None  # match quality between the damped and undamped shapes
-    node_x_m: float | None
-    sense: str | None
-    load_share: float | None  # share of the maneuver input that excites this mode
-    strain: dict[str, float]  # share of the modal strain energy per element kind
-    description: str
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "number": self.number,
-            "frequency_hz": self.frequency_hz,
-            "damped_frequency_hz": self.damped_frequency_hz,
-            "damping_ratio": self.damping_ratio,
-            "rigid": self.rigid,
-            "shape": dict(self.shape),
-            "energy": dict(self.energy),
-            "node_x_m": self.node_x_m,
-            "sense": self.sense,
-            "load_share": self.load_share,
-            "strain_energy": dict(self.strain),
-            "mac_damped": self.mac,
-            "description": self.description,
-        }
+    number: int = field(metadata=note("1-based, ascending in undamped frequency"))
+    frequency_hz: float = field(
+        metadata=quantity("Hz", "undamped natural frequency sqrt(eig(K, M)) / 2 pi"))
+    damped_natural_frequency_hz: float | None = field(
+        metadata=quantity("Hz", "damped natural frequency |lambda| / 2 pi of the matched "
+                          "state-space eigenvalue (0 for a rigid mode, None when lambda is real: "
+                          "overdamped)"))
+    damped_frequency_hz: float | None = field(
+        metadata=quantity("Hz", "damped oscillation frequency Im(lambda) / 2 pi = |lambda| "
+                          "sqrt(1 - zeta^2) / 2 pi (0 for a rigid mode, None when lambda is real)"))
+    damping_ratio: float | None = field(
+        metadata=quantity("1", "zeta = -Re(lambda) / |lambda|; negative when the mode grows"))
+    rigid: bool = field(metadata=note("a zero-frequency mode"))
+    shape: dict[str, float] = field(
+        metadata=note("shape per DOF, largest component +1, each in its DOF's unit "
+                      "(ModalResult.dof_units)"))
+    energy: dict[str, float] = field(
+        metadata=quantity("1", "share of the modal kinetic energy per DOF"))
+    node_x_m: float | None = field(
+        metadata=quantity("m", "body station without vertical motion, from the CG (+ ahead); "
+                          "heave-pitch modes"))
+    sense: str | None = field(
+        metadata=note("'same' or 'opposite' heave and pitch sense; heave-pitch modes"))
+    load_share: float | None = field(
+        metadata=quantity("1", "share of the maneuver input b exciting this mode"))
+    strain_energy: dict[str, float] = field(
+        metadata=quantity("1", "share of the modal strain energy per element kind (geometric "
+                          "stiffness left out)"))
+    mac_damped: float | None = field(
+        metadata=quantity("1", "MAC between the undamped shape and the matched damped eigenvector"))
+    description: str = field(metadata=note("the mode in words"))
 
 
 @dataclass(frozen=True)
-class ModalResult:
-    model: LinearModel
-    modes: list[Mode]
-    vectors: np.ndarray  # columns: normalised undamped shapes
-    warnings: list[str] = field(default_factory=list)
+class ModalResult(Result):
+    """The modes of one linear model, ascending in undamped frequency."""
+
+    model: LinearModel = field(metadata=HIDDEN)
+    modes: list[Mode] = field(metadata=note("every mode"))
+    vectors: np.ndarray = field(metadata=HIDDEN)  # columns: the normalised undamped shapes
+    warnings: list[str] = field(default_factory=list,
+                                metadata=note("unstable modes, lags the quasi-static laws neglect"))
 
     @property
     def frequencies_hz(self) -> np.ndarray:
+        """Undamped natural frequencies [Hz], ascending."""
         return np.array([m.frequency_hz for m in self.modes])
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"model": self.model.view, "dofs": self.model.labels,
-                "units": dict(zip(self.model.labels, self.model.units, strict=True)),
-                "modes": [m.to_dict() for m in self.modes],
-                "operating_point": plain(self.model.operating_point),
-                "warnings": list(self.warnings)}
+    @derived(doc="the model's view ('3dof', '4dof', '7dof')")
+    def view(self) -> str:
+        return self.model.view
+
+    @derived(doc="the DOF labels, in order")
+    def dofs(self) -> list[str]:
+        return list(self.model.labels)
+
+    @derived(doc="the unit of each DOF")
+    def dof_units(self) -> dict[str, str]:
+        return dict(zip(self.model.labels, self.model.units, strict=True))
+
+    @derived(doc="what the model was linearised about")
+    def operating_point(self) -> dict[str, Any]:
+        return dict(self.model.operating_point)
 
 
 def undamped(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
@@ -184,7 +206,17 @@ def _describe(model: LinearModel, shape: np.ndarray, energy: np.ndarray, rigid: 
 
 
 def modes(model: LinearModel) -> ModalResult:
-    """Undamped and damped modes of ``model`` (see the module docstring)."""
+    """Undamped and damped modes of ``model`` (see the module docstring).
+
+    Parameters
+    ----------
+    model : LinearModel
+
+    Returns
+    -------
+    ModalResult
+        One :class:`Mode` per DOF, ascending in undamped frequency, and the warnings.
+    """
     w2, vecs = undamped(model)
     matches = _match(model, vecs)
     b = model.b
@@ -196,20 +228,28 @@ def modes(model: LinearModel) -> ModalResult:
         mphi = model.M @ phi
         gen_mass = float(phi @ mphi)
         energy = phi * mphi / gen_mass
-        rigid = w2[j] == 0.0
+        rigid = bool(w2[j] == 0.0)
         n_rigid += rigid
         text, node, sense = _describe(model, phi, energy, rigid)
         lam, mac = matches[j]
-        if rigid or lam.imag == 0.0:
-            fd, zeta = (0.0 if rigid else None), None
+        if rigid:
+            fn: float | None = 0.0
+            fd: float | None = 0.0
+            zeta: float | None = None
+        elif lam.imag == 0.0:
+            fn = fd = zeta = None
         else:
-            fd, zeta = lam.imag / (2 * math.pi), -lam.real / abs(lam)
+            fn, fd = abs(lam) / (2 * math.pi), lam.imag / (2 * math.pi)
+            zeta = -lam.real / abs(lam)
         share = float((phi @ b) ** 2 / gen_mass / load_total) if load_total > 0 else None
-        out.append(Mode(j + 1, float(math.sqrt(max(w2[j], 0.0)) / (2 * math.pi)), bool(rigid),
-                        dict(zip(model.labels, map(float, phi), strict=True)),
-                        dict(zip(model.labels, map(float, energy), strict=True)),
-                        fd, zeta, mac, node, sense, share,
-                        {} if rigid else _strain(model, phi), text))
+        out.append(Mode(
+            number=j + 1, frequency_hz=float(math.sqrt(max(w2[j], 0.0)) / (2 * math.pi)),
+            damped_natural_frequency_hz=fn, damped_frequency_hz=fd, damping_ratio=zeta,
+            rigid=rigid, shape=dict(zip(model.labels, map(float, phi), strict=True)),
+            energy=dict(zip(model.labels, map(float, energy), strict=True)),
+            node_x_m=node, sense=sense, load_share=share,
+            strain_energy={} if rigid else _strain(model, phi), mac_damped=mac,
+            description=text))
     return ModalResult(model, out, vecs, _warnings(model, out, n_rigid))
 
 
@@ -217,7 +257,8 @@ def _strain(model: LinearModel, phi: np.ndarray) -> dict[str, float]:
     """Share of ``phi^T K phi`` stored in each element kind (geometric stiffness left out)."""
     per: dict[str, float] = {}
     for el, row in zip(model.elements, model.rows, strict=True):
-        per[el.kind] = per.get(el.kind, 0.0) + el.stiffness * float(row @ phi) ** 2
+        kind = str(ElementKind(el.kind))
+        per[kind] = per.get(kind, 0.0) + el.stiffness * float(row @ phi) ** 2
     total = sum(per.values())
     return {k: v / total for k, v in per.items()} if total > 0 else {}
 
@@ -230,7 +271,7 @@ def _warnings(model: LinearModel, out: list[Mode], n_rigid: int) -> list[str]:
     for kind, tau in model.operating_point.get("time_constants_s", {}).items():
         for m in out:
             wt = 2 * math.pi * m.frequency_hz * tau
-            if m.strain.get(kind, 0.0) >= 0.05 and wt > 0.1:
+            if m.strain_energy.get(kind, 0.0) >= 0.05 and wt > 0.1:
                 warnings.append(f"mode {m.number} ({m.frequency_hz:.3g} Hz): omega tau of the "
                                 f"{kind} elements is {wt:.2g} (> 0.1), so their quasi-static "
                                 "stiffness and damping are approximate for it")
