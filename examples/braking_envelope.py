@@ -31,7 +31,7 @@ def main() -> None:
         for kind in kinds:
             profile = podsim.maneuvers.standard(kind, 0.5 * G, 10.0, braking=True)
             found = entry(podsim.simulate(model, profile, t_end=15.0), profile)
-            safe = found["touchdown_free_mean_accel_m_s2"]
+            safe = found.touchdown_free_mean_accel
             limits.append(f"{safe / G:9.3f}" if safe is not None else f"{'none':>9}")
         print(f"{z:10.2f} {cg_z - z:7.3f} " + " ".join(limits))
 

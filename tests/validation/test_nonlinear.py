@@ -126,9 +126,9 @@ def test_braking_touches_down_and_stops_there(eq: Equilibrium) -> None:
     assert np.isnan(ds["displacement"].values[t > hit + 1e-3]).all()
     assert not np.isnan(ds["displacement"].values[t < hit]).any()
     found = measures(ds)
-    assert found["touchdown"] is True and found["touchdown_time_s"] == hit
-    assert found["min_cushion_gap_m"] == pytest.approx(TOUCHDOWN_GAP)
-    assert all(v is None for v in found["settling_time_s"].values() if v != 0.0)
+    assert found.touchdown is True and found.touchdown_time == hit
+    assert found.min_cushion_gap == pytest.approx(TOUCHDOWN_GAP)
+    assert all(v is None for v in found.settling_time.values() if v != 0.0)
     # The gaps just before the event approach the floor from above.
     alive = ~np.isnan(ds["gap"].values[:, 0])
     assert np.nanmin(ds["gap"].values[alive]) > TOUCHDOWN_GAP

@@ -35,7 +35,7 @@ def runs(design: Design) -> dict[str, Any]:
 
 @pytest.fixture(scope="module")
 def claims(runs: dict[str, Any]) -> dict[str, dict[str, Any]]:
-    return {c["claim"].split(":")[0]: c for c in check(runs)}
+    return {c.claim.split(":")[0]: c for c in check(runs)}
 
 
 def test_claim_4_cruise_gives_zero_response(runs: dict[str, Any],
@@ -43,21 +43,23 @@ def test_claim_4_cruise_gives_zero_response(runs: dict[str, Any],
     # Exactly zero: the exact solver maps the zero state with zero input to zero.
     for name in ("accelerating-cruise", "braking-cruise"):
         assert not np.any(runs[name]["displacement"].values)
-    assert claims["4"]["holds"] is True
+    assert claims["4"].holds is True
 
 
 @pytest.mark.parametrize("direction", ["accelerating", "braking"])
 def test_claim_5a_constant_excites_half_the_dynamic_peak(runs: dict[str, Any],
                                                          claims: dict[str, Any],
                                                          direction: str) -> None:
-    const = measures(runs[f"{direction}-constant"])["dynamic_peak"]
-    lin = measures(runs[f"{direction}-linear"])["dynamic_peak"]
+    const = measures(runs[f"{direction}-constant"]).dynamic_peak
+    lin = measures(runs[f"{direction}-linear"]).dynamic_peak
     for key in const:
         # The dynamic part is set off by the jump in a at t = 0: a_mean against 2 a_mean. The
         # linear profile's slope adds a lag term ~ 2 zeta j / (omega a0) ~ 1e-4 of the step's,
         # so the ratio is 0.5 to 1e-3.
-        assert const[key] / lin[key] == pytest.approx(0.5, abs=1e-3), key
-    assert claims[f"5a ({direction})"]["holds"] is True
+        c, ell = const[key], lin[key]
+        assert c is not None and ell is not None
+        assert c / ell == pytest.approx(0.5, abs=1e-3), key
+    assert claims[f"5a ({direction})"].holds is True
 
 
 @pytest.mark.parametrize("direction", ["accelerating", "braking"])
@@ -72,15 +74,16 @@ def test_claim_5b_depends_on_what_settling_means(runs: dict[str, Any], claims: d
     constant run settles sooner, which is the claim's sense; relative to their own peaks the two
     decay alike (same modes and damping, only the amplitude differs).
     """
-    const = measures(runs[f"{direction}-constant"])["settling_time_s"]
-    lin = measures(runs[f"{direction}-linear"])["settling_time_s"]
-    for key in ("body_heave_m", "body_pitch_rad", "front_heave_m", "rear_heave_m"):
-        assert const[key] is not None and lin[key] is not None
-        assert const[key] > 10.0 > lin[key], key  # rings again after the step off at T
+    const = measures(runs[f"{direction}-constant"]).settling_time
+    lin = measures(runs[f"{direction}-linear"]).settling_time
+    for key in ("body_heave", "body_pitch", "front_heave", "rear_heave"):
+        c, ell = const[key], lin[key]
+        assert c is not None and ell is not None
+        assert c > 10.0 > ell, key  # rings again after the step off at T
     claim = claims[f"5b ({direction})"]
-    assert claim["holds"] is False
-    assert claim["values"]["holds_in_maneuver_common_band"] is True
-    window = claim["values"]["settling_common_band_in_maneuver_s"]
+    assert claim.holds is False
+    assert claim.values["holds_in_maneuver_common_band"] is True
+    window = claim.values["settling_common_band_in_maneuver"]
     assert window["body_heave"][0] < window["body_heave"][1]
     # Relative to their own peaks the two decay alike within the maneuver: the constant run's
     # own-peak settling before T equals the linear one's within two output steps.
@@ -97,15 +100,15 @@ def test_claim_5b_depends_on_what_settling_means(runs: dict[str, Any], claims: d
 @pytest.mark.parametrize("direction", ["accelerating", "braking"])
 def test_claim_6_magnets(runs: dict[str, Any], claims: dict[str, Any], direction: str) -> None:
     claim = claims[f"6 ({direction})"]
-    facts = claim["values"]["constant"]
+    facts = claim.values["constant"]
     # Peaks of the module heave come within the first oscillation of the coupled modes
     # (about 0.1 s), well inside "about the first second".
-    assert max(facts["peak_time_s"].values()) < 0.2
+    assert max(facts["peak_time"].values()) < 0.2
     # The body pitches, so the front module rises as the rear one sinks: anti-correlated.
     assert facts["vertical_correlation"] < -0.9
     # Longitudinally both ride on the body: equal to 1e-4 on this symmetric-link design.
     assert facts["longitudinal_difference"] < 1e-4
-    assert claim["holds"] is True
+    assert claim.holds is True
 
 
 def test_touchdown_is_reported_not_hidden(runs: dict[str, Any]) -> None:
@@ -114,6 +117,6 @@ def test_touchdown_is_reported_not_hidden(runs: dict[str, Any]) -> None:
     takes ~0.7 mm of the 0.74 mm front gap quasi-statically, and the step doubles it. The
     measures say so (negative gap, touchdown flag) rather than clip it."""
     found = measures(runs["braking-constant"])
-    assert found["min_cushion_gap_m"] < 0.0
-    assert found["touchdown"] is True
-    assert measures(runs["accelerating-cruise"])["touchdown"] is False
+    assert found.min_cushion_gap is not None and found.min_cushion_gap < 0.0
+    assert found.touchdown is True
+    assert measures(runs["accelerating-cruise"]).touchdown is False

@@ -180,7 +180,7 @@ def test_element_forces_balance_the_elastic_restoring_force(design: Design) -> N
 def test_gaps_start_at_the_equilibrium_gaps(design: Design) -> None:
     eq = solve(design)
     ds = simulate(build(eq, "7dof"), mv.constant(A, 10.0))
-    want = {e["name"]: e["gap_m"] for e in eq.to_dict()["elements"]}
+    want = {e.name: e.gap for e in eq.elements}
     for name, gap in zip(ds["gap_element"].values, ds["gap"].values[0], strict=True):
         assert gap == pytest.approx(want[str(name)], rel=1e-12)
 
@@ -189,7 +189,7 @@ def test_settling_time_matches_the_closed_form_envelope() -> None:
     model = sdof(c=6e3)
     w, z, wd = constants(model)
     ds = simulate(model, mv.constant(A, 30.0), t_end=20.0, dt=1e-4)
-    found = measures(ds)["settling_time_s"]["surge_m"]
+    found = measures(ds).settling_time["surge"]
     # Closed form of the dynamic part, on a 10x finer grid: the last time it is above 5 %
     # of its peak (the peak is at t = 0, where q = 0 and the static deflection is all dynamic).
     t = np.linspace(0.0, 20.0, 2_000_001)
@@ -201,7 +201,7 @@ def test_settling_time_matches_the_closed_form_envelope() -> None:
 def test_unsettled_signal_reports_none() -> None:
     model = sdof(c=0.0)
     ds = simulate(model, mv.constant(A, 30.0), t_end=5.0)
-    assert measures(ds)["settling_time_s"]["surge_m"] is None
+    assert measures(ds).settling_time["surge"] is None
 
 
 def test_touchdown_free_scale_brings_the_smallest_gap_to_zero(pod: dict[str, LinearModel]
@@ -210,10 +210,10 @@ def test_touchdown_free_scale_brings_the_smallest_gap_to_zero(pod: dict[str, Lin
     ds, entry = run(pod["7dof"], p)
     scale, element = touchdown_free_scale(ds)
     assert scale is not None and element is not None
-    assert entry["touchdown"] == (scale < 1.0)
+    assert entry.touchdown == (scale < 1.0)
     scaled, _ = run(pod["7dof"], mv.constant(A * scale, 10.0, braking=True))
     assert float(scaled["gap"].min()) == pytest.approx(0.0, abs=1e-12)
-    assert entry["touchdown_free_mean_accel_m_s2"] == pytest.approx(A * scale)
+    assert entry.touchdown_free_mean_accel == pytest.approx(A * scale)
 
 
 def test_default_step_resolves_the_highest_mode(pod: dict[str, LinearModel]) -> None:

@@ -1,4 +1,4 @@
-"""Measures of a maneuver response (issue 4): peaks, dynamic peaks, settling, touchdown margin.
+"""Measures of a maneuver response: peaks, dynamic peaks, settling, touchdown margin.
 
 For each DOF signal q(t) of a run (:func:`podsim.analysis.timeresponse.simulate`):
 
@@ -6,45 +6,88 @@ For each DOF signal q(t) of a run (:func:`podsim.analysis.timeresponse.simulate`
 * ``dynamic_peak``: max_t |q_dyn(t)|, where q_dyn = q - q_qs - q_rigid is the part of the
   motion the quasi-static response q_qs = K^+ b a(t) does not explain (rigid modes excluded).
   (None for a nonlinear run where the load has no static balance at some instant).
-* ``settling_time_s``: the time after which |q_dyn| stays within ``fraction`` (5 %) of its own
+* ``settling_time``: the time after which |q_dyn| stays within ``fraction`` (5 %) of its own
   peak for the rest of the run: the time of the last sample above that band. A signal that is
-  still outside the band at the end of the run has not settled (None). A signal with no
-  dynamic part at all (below ``floor`` x the largest dynamic peak of the same unit) settles at 0.
-* ``min_cushion_gap_m`` / ``min_magnet_gap_m``: the smallest gap of any cushion / magnet array
+  still outside the band at the end of the run has not settled: its settling time is None and
+  ``settling_cut_off`` says so (a settling time that is None with no cut-off means the dynamic
+  part is undefined). A signal with no dynamic part at all (below ``floor`` x the largest
+  dynamic peak of the same unit) settles at 0.
+* ``min_cushion_gap`` / ``min_magnet_gap``: the smallest gap of any cushion / magnet array
   over the run, the touchdown margin (negative would mean contact: the linear model does not
   know about contact, so a negative value is reported as it is and flagged).
 
 A nonlinear run that touches down (its gap reaches 1 um, ``touchdown_time_s`` in its
-attributes) stops there: its later samples are NaN, its signals count as not settled, and
-its smallest gap is that floor.
+attributes) stops there: its later samples are NaN, its signals count as cut off, and its
+smallest gap is that floor.
 
-Keys are ``<dof>_<unit>`` (``body_heave_m``, ``body_pitch_rad``), as ``summary.json`` lists them.
+The per-DOF values are keyed by the DOF label (``body_heave``, ``body_pitch``); their units are
+in ``dof_units``.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
+from podsim.core.kinds import ElementKind
+from podsim.core.results import Result, note, per_key, quantity
 from podsim.models.nonlinear import TOUCHDOWN_GAP
 
-#: Settling band, as a share of the signal's own dynamic peak (issue 4).
+#: Settling band, as a share of the signal's own dynamic peak.
 FRACTION = 0.05
 #: Below this share of the largest dynamic peak of the same unit a signal counts as still.
 FLOOR = 1e-9
 
 
-def key(dof: str, unit: str) -> str:
-    """The summary key of a DOF: ``body_heave`` in m -> ``body_heave_m``."""
-    return f"{dof}_{unit}"
+@dataclass(frozen=True)
+class RunMeasures(Result):
+    """What one run did: per DOF its peaks and settling, per run the gaps and touchdown."""
+
+    dof_units: dict[str, str] = field(metadata=note("the unit of each DOF, in the model's order"))
+    peak: dict[str, float] = field(metadata=per_key("dof_units", "largest |q| per DOF"))
+    dynamic_peak: dict[str, float | None] = field(
+        metadata=per_key("dof_units", "largest |q - q_qs - q_rigid| per DOF (None where "
+                         "undefined)"))
+    peak_time: dict[str, float] = field(metadata=quantity("s", "when each DOF's |q| peaks"))
+    settling_time: dict[str, float | None] = field(
+        metadata=quantity("s", "after it the dynamic part stays within the band (None: not "
+                          "settled or undefined)"))
+    settling_cut_off: dict[str, bool] = field(
+        metadata=note("True where the run ends (or touches down) before the DOF settles"))
+    settling_fraction: float = field(
+        metadata=quantity("1", "the settling band, a share of each DOF's own dynamic peak"))
+    min_cushion_gap: float | None = field(
+        metadata=quantity("m", "smallest cushion gap over the run"))
+    min_magnet_gap: float | None = field(
+        metadata=quantity("m", "smallest magnet-array gap over the run"))
+    touchdown: bool = field(
+        metadata=note("a gap reached zero (linear) or the touchdown floor (nonlinear)"))
+    touchdown_time: float | None = field(
+        metadata=quantity("s", "when a nonlinear run touched down and stopped"))
+    touchdown_element: str | None = field(
+        metadata=note("the element whose gap closed first (nonlinear)"))
 
 
-def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR) -> dict[str, Any]:
-    """Peak, dynamic peak and settling time per DOF and the minimum gaps of one run."""
+def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR) -> RunMeasures:
+    """Peak, dynamic peak and settling time per DOF and the minimum gaps of one run.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run of :func:`podsim.analysis.timeresponse.simulate`.
+    fraction : float
+        Settling band as a share of each DOF's own dynamic peak.
+    floor : float
+        Below this share of the largest dynamic peak of its unit a DOF counts as still.
+
+    Returns
+    -------
+    RunMeasures
+    """
     t = ds["time"].values
-    keys = [key(str(d), str(u)) for d, u in zip(ds["dof"].values, ds["dof_unit"].values,
-                                               strict=True)]
+    dofs = [str(d) for d in ds["dof"].values]
     units = [str(u) for u in ds["dof_unit"].values]
     q = ds["displacement"].values
     dyn = ds["dynamic"].values
@@ -52,6 +95,7 @@ def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR) -> dict[
     ran = ~np.isnan(q[:, 0])
     q, dyn, t = q[ran], dyn[ran], t[ran]
     peak = np.abs(q).max(axis=0)
+    peak_at = t[np.argmax(np.abs(q), axis=0)]
     # A nonlinear run's quasi-static part is NaN where no static balance exists (the load
     # would close a gap even without dynamics): its dynamic part is undefined there.
     defined = ~np.isnan(dyn)
@@ -60,7 +104,9 @@ def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR) -> dict[
     undefined = ~defined.all(axis=0)
     largest = {u: max(dyn_peak[i] for i in range(len(units)) if units[i] == u) for u in units}
     settling: dict[str, float | None] = {}
-    for i, name in enumerate(keys):
+    cut_off: dict[str, bool] = {}
+    for i, name in enumerate(dofs):
+        cut_off[name] = False
         if undefined[i]:
             settling[name] = None
             continue
@@ -69,30 +115,27 @@ def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR) -> dict[
             continue
         outside = np.flatnonzero(np.abs(dyn[:, i]) > fraction * dyn_peak[i])
         last = int(outside[-1])
-        unsettled = last == t.size - 1 or np.isfinite(stopped)
-        settling[name] = None if unsettled else float(t[last])
+        cut_off[name] = last == t.size - 1 or np.isfinite(stopped)
+        settling[name] = None if cut_off[name] else float(t[last])
     gap = ds["gap"].values[ran]
-    kinds = [str(k) for k in ds["gap_kind"].values]
+    kinds = [ElementKind(str(k)) for k in ds["gap_kind"].values]
     names = [str(n) for n in ds["gap_element"].values]
-    cushion = [i for i, k in enumerate(kinds) if k == "cushion"]
-    magnet = [i for i, k in enumerate(kinds) if k in ("eds", "magnet")]
-    mins = {}
-    for label, cols in (("min_cushion_gap_m", cushion), ("min_magnet_gap_m", magnet)):
+    hit = str(ds.attrs.get("touchdown_element", ""))
+    mins: list[float | None] = []
+    for cols in ([i for i, k in enumerate(kinds) if k is ElementKind.CUSHION],
+                 [i for i, k in enumerate(kinds) if k.is_magnet]):
         value = float(gap[:, cols].min()) if cols else None
-        hit = str(ds.attrs.get("touchdown_element", ""))
         if np.isfinite(stopped) and hit in names and names.index(hit) in cols:
             value = min(value if value is not None else TOUCHDOWN_GAP, TOUCHDOWN_GAP)
-        mins[label] = value
-    result: dict[str, Any] = {
-        "peak": dict(zip(keys, peak.tolist(), strict=True)),
-        "dynamic_peak": {k: None if undefined[i] else float(dyn_peak[i])
-                         for i, k in enumerate(keys)},
-        "settling_time_s": settling,
-        **mins,
-        "settling_fraction": fraction,
-        "touchdown_time_s": stopped if np.isfinite(stopped) else None,
-    }
-    result["touchdown"] = bool(np.isfinite(stopped)) or any(
-        v is not None and v <= 0.0 for v in (mins["min_cushion_gap_m"],
-                                             mins["min_magnet_gap_m"]))
-    return result
+        mins.append(value)
+    touchdown = bool(np.isfinite(stopped)) or any(v is not None and v <= 0.0 for v in mins)
+    return RunMeasures(
+        dof_units=dict(zip(dofs, units, strict=True)),
+        peak=dict(zip(dofs, map(float, peak), strict=True)),
+        dynamic_peak={d: None if undefined[i] else float(dyn_peak[i])
+                      for i, d in enumerate(dofs)},
+        peak_time=dict(zip(dofs, map(float, peak_at), strict=True)),
+        settling_time=settling, settling_cut_off=cut_off, settling_fraction=fraction,
+        min_cushion_gap=mins[0], min_magnet_gap=mins[1], touchdown=touchdown,
+        touchdown_time=stopped if np.isfinite(stopped) else None,
+        touchdown_element=hit or None)

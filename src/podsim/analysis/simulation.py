@@ -1,58 +1,113 @@
 """One maneuver run from a design: model, time response, measures, and what to write.
 
-Shared by ``podsim simulate`` and the study. The run's summary entry has the keys issue 4 asks
-for in ``summary.json`` (``name``, ``direction``, ``profile``, ``mean_accel_m_s2`` (signed:
-negative when braking), ``duration_s``, ``peak``, ``dynamic_peak``, ``settling_time_s``,
-``min_cushion_gap_m``, ``min_magnet_gap_m``) and a few more: the profile's peak and jerk, the
-touchdown flag and the touchdown-free mean acceleration.
+Shared by ``podsim simulate`` and the study. A run's :class:`RunSummary` is its
+:class:`~podsim.analysis.measures.RunMeasures` (peaks, dynamic peaks, settling times, minimum
+gaps, touchdown) with what the run was: its name, direction and profile, the profile's mean
+(signed: negative when braking), duration, peak and jerk, the model, the end time, and, for a
+linear run, the touchdown-free mean acceleration and the element that limits it.
 """
 
 from __future__ import annotations
 
+import dataclasses
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from podsim.analysis.maneuvers import Profile
-from podsim.analysis.measures import measures
+from podsim.analysis.measures import RunMeasures, measures
 from podsim.analysis.timeresponse import simulate
+from podsim.core.constants import G0
+from podsim.core.results import note, quantity
 from podsim.models.linear import LinearModel
 from podsim.models.nonlinear import NonlinearModel
 
 
+@dataclass(frozen=True)
+class RunSummary(RunMeasures):
+    """One maneuver run: its measures (the fields of
+    :class:`~podsim.analysis.measures.RunMeasures`) and what was run."""
+
+    name: str = field(metadata=note("'<direction>-<profile>'"))
+    direction: str = field(metadata=note("'accelerating' or 'braking'"))
+    profile: str = field(
+        metadata=note("the profile's kind: cruise, constant, linear, scurve, table"))
+    mean_accel: float = field(
+        metadata=quantity("m/s^2", "mean acceleration over the maneuver, < 0 braking"))
+    duration: float = field(metadata=quantity("s", "the maneuver's length T"))
+    peak_accel: float = field(
+        metadata=quantity("m/s^2", "the acceleration of largest magnitude, signed"))
+    max_jerk: float = field(
+        metadata=quantity("m/s^3", "largest |da/dt| between jumps; inf (None in JSON) when the "
+                          "profile jumps"))
+    breakpoints: list[float] = field(metadata=quantity("s", "the profile's knots"))
+    profile_settings: dict[str, Any] = field(
+        metadata=note("what built the profile (its builder's settings, e.g. the jerk limit or "
+                      "the source file)"))
+    design: str = field(metadata=note("the design's name"))
+    design_sha256: str = field(metadata=note("SHA-256 of the design's canonical form"))
+    model: str = field(metadata=note("the model's view ('3dof', '7dof', ...)"))
+    nonlinear: bool = field(metadata=note("the nonlinear model (gap force laws kept)"))
+    solver: str = field(metadata=note("the time solver"))
+    t_end: float = field(metadata=quantity("s", "simulated time"))
+    touchdown_free_mean_accel: float | None = field(
+        metadata=quantity("m/s^2", "largest |mean| of this profile shape that keeps every gap "
+                          "open (linear runs; None when no gap closes or for a nonlinear run)"))
+    limiting_element: str | None = field(metadata=note("the element whose gap sets that limit"))
+    nonlinear_check: RunMeasures | None = field(default=None,
+                                                metadata=note("the same maneuver on the "
+                                                              "nonlinear model (the study fills "
+                                                              "it; None when not run)"))
+
+
 def run(model: LinearModel | NonlinearModel, profile: Profile, t_end: float | None = None,
-        dt: float | None = None, solver: str | None = None) -> tuple[Any, dict[str, Any]]:
-    """(labelled response, summary entry) of ``model`` under ``profile``."""
+        dt: float | None = None, solver: str | None = None) -> tuple[Any, RunSummary]:
+    """The labelled response of ``model`` under ``profile`` and its summary.
+
+    Parameters
+    ----------
+    model : LinearModel or NonlinearModel
+    profile : Profile
+    t_end, dt, solver
+        As :func:`podsim.analysis.timeresponse.simulate` takes them.
+
+    Returns
+    -------
+    (xarray.Dataset, RunSummary)
+    """
     ds = simulate(model, profile, t_end=t_end, dt=dt, solver=solver)
     return ds, entry(ds, profile)
 
 
-def entry(ds: Any, profile: Profile) -> dict[str, Any]:
-    """The summary entry of a run (see the module docstring)."""
+def entry(ds: Any, profile: Profile) -> RunSummary:
+    """The summary of a run (see the module docstring).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        The run, from :func:`podsim.analysis.timeresponse.simulate` with ``profile``.
+    profile : Profile
+
+    Returns
+    -------
+    RunSummary
+    """
     found = measures(ds)
+    nonlinear = bool(ds.attrs.get("nonlinear"))
     # The scaling argument holds for the linear model only.
-    limit = (None, None) if ds.attrs.get("nonlinear") else touchdown_free_scale(ds)
-    mean = profile.mean
-    return {
-        "name": profile.name,
-        "direction": profile.direction,
-        "profile": profile.kind,
-        "mean_accel_m_s2": mean,
-        "duration_s": profile.duration,
-        "peak_accel_m_s2": profile.peak,
-        "max_jerk_m_s3": profile.jerk,
-        "model": ds.attrs["model"],
-        "t_end_s": float(ds["time"].values[-1]),
-        **found,
-        "touchdown_free_mean_accel_m_s2": None if limit[0] is None else abs(mean) * limit[0],
-        "limiting_element": limit[1],
-        "nonlinear": bool(ds.attrs.get("nonlinear")),
-        "touchdown_element": str(ds.attrs.get("touchdown_element", "")) or None,
-        "peak_time_s": {str(d): float(ds["time"].values[np.argmax(np.abs(col))])
-                        for d, col in zip(ds["dof"].values, ds["displacement"].values.T,
-                                          strict=True)},
-        "profile_settings": profile.describe(),
-    }
+    scale, element = (None, None) if nonlinear else touchdown_free_scale(ds)
+    return RunSummary(
+        **{f.name: getattr(found, f.name) for f in dataclasses.fields(RunMeasures)},
+        name=profile.name, direction=profile.direction, profile=profile.kind,
+        mean_accel=profile.mean, duration=profile.duration, peak_accel=profile.peak,
+        max_jerk=profile.jerk, breakpoints=[float(t) for t in profile.breakpoints()],
+        profile_settings=dict(profile.settings), design=str(ds.attrs.get("design", "")),
+        design_sha256=str(ds.attrs.get("design_sha256", "")), model=str(ds.attrs["model"]),
+        nonlinear=nonlinear, solver=str(ds.attrs.get("solver", "")),
+        t_end=float(ds["time"].values[-1]),
+        touchdown_free_mean_accel=None if scale is None else abs(profile.mean) * scale,
+        limiting_element=element)
 
 
 def touchdown_free_scale(ds: Any) -> tuple[float | None, str | None]:
@@ -76,22 +131,34 @@ def touchdown_free_scale(ds: Any) -> tuple[float | None, str | None]:
     return float(scale[i]), str(ds["gap_element"].values[i])
 
 
-def warnings(entries: list[dict[str, Any]]) -> list[str]:
-    """Plain-words warnings for runs whose gaps close (the linear model knows no contact)."""
+def warnings(runs: list[RunSummary]) -> list[str]:
+    """Plain-words warnings for runs whose gaps close (the linear model knows no contact).
+
+    Parameters
+    ----------
+    runs : list of RunSummary
+
+    Returns
+    -------
+    list of str
+        One warning per run that touches down (the nonlinear checks have their own table).
+    """
     out = []
-    for e in entries:
-        if e["touchdown"] and e.get("touchdown_time_s") is not None:
-            out.append(f"{e['name']} (nonlinear {e['model']}): the gap of "
-                       f"{e.get('touchdown_element') or 'an element'} closes at "
-                       f"{e['touchdown_time_s']:.3f} s; the run stops there (no contact law).")
-        elif e["touchdown"]:
-            safe = e["touchdown_free_mean_accel_m_s2"]
-            out.append(
-                f"{e['name']}: the gap of {e['limiting_element']} closes (min cushion gap "
-                f"{_mm(e['min_cushion_gap_m'])}, min magnet gap {_mm(e['min_magnet_gap_m'])}): "
-                "the linear model ignores contact, so the response after touchdown is not "
-                f"physical. This profile shape stays clear up to a mean of {safe:.3g} m/s^2 "
-                f"({safe / 9.80665:.3g} g).")
+    for r in runs:
+        if r.touchdown and r.touchdown_time is not None:
+            out.append(f"{r.name} (nonlinear {r.model}): the gap of "
+                       f"{r.touchdown_element or 'an element'} closes at "
+                       f"{r.touchdown_time:.3f} s; the run stops there (no contact law).")
+        elif r.touchdown:
+            text = (f"{r.name}: the gap of {r.limiting_element} closes (min cushion gap "
+                    f"{_mm(r.min_cushion_gap)}, min magnet gap {_mm(r.min_magnet_gap)}): the "
+                    "linear model ignores contact, so the response after touchdown is not "
+                    "physical.")
+            safe = r.touchdown_free_mean_accel
+            if safe is not None:
+                text += (f" This profile shape stays clear up to a mean of {safe:.3g} m/s^2 "
+                         f"({safe / G0:.3g} g).")
+            out.append(text)
     return out
 
 
