@@ -49,13 +49,14 @@ def page(design: Design, intent: Intent, artifacts: Path) -> tuple[Path, dict[st
     from podsim.analysis import maneuvers
     from podsim.analysis.claims import check
     from podsim.analysis.modal import modes
-    from podsim.analysis.simulation import run
+    from podsim.analysis.simulation import run, warnings
     from podsim.design import design_hash
     from podsim.equilibrium import solve
     from podsim.models.views import build
     from podsim.report import figures as F
     from podsim.report.tables import stiffness_rows
     from podsim.sizing import report
+    from podsim.study import DesignInfo, StudySettings, StudySummary
 
     rep = report(design, intent)
     eq = solve(design)
@@ -67,19 +68,18 @@ def page(design: Design, intent: Intent, artifacts: Path) -> tuple[Path, dict[st
         profile = maneuvers.standard(kind, 0.5 * 9.80665, 10.0, False)
         runs[profile.name], entry = run(models["7dof"], profile, t_end=15.0)
         entries.append(entry)
-    modal_dicts = {view: r.to_dict() for view, r in modal.items()}
-    summary = {"podsim_version": "test", "design": {"name": design.name,
-                                                    "sha256": design_hash(design)},
-               "sizing": rep.to_dict(), "equilibrium": eq.to_dict(),
-               "stiffness": stiffness_rows(models["7dof"]),
-               "modes": {v: d["modes"] for v, d in modal_dicts.items()},
-               "modal_analysis": modal_dicts, "maneuvers": entries, "claims": check(runs)}
+    summary = StudySummary(
+        design=DesignInfo(design.name, design_hash(design), None), podsim_version="test",
+        settings=StudySettings(profiles=("constant", "linear"), directions=("accelerating",)),
+        sizing=rep, equilibrium=eq, stiffness=stiffness_rows(models["7dof"]), modes=modal,
+        maneuvers=entries, claims=check(runs), warnings=warnings(entries), verification=None,
+        verification_skipped="not run in this test")
     figures = {"layout": F.png(F.layout_figure(design, eq), 80),
                "modes": F.png(F.mode_shape_figure(modal), 80),
                "maneuver-accelerating": F.png(F.maneuver_figure(runs, "accelerating"), 80),
                "gaps": F.png(F.gap_figure(runs), 80)}
     path = artifacts / "report.html"
-    path.write_text(render_html(summary, figures, sizing_rows=rep.rows), encoding="utf-8")
+    path.write_text(render_html(summary, figures), encoding="utf-8")
     return path, figures
 
 

@@ -146,9 +146,9 @@ def test_mode_shapes_one_panel_per_mode_with_its_shape(modal: dict[str, ModalRes
         assert f"{mode.frequency_hz:.3g} Hz" in ax.get_title(loc="left")
         assert ("(rigid)" in ax.get_title(loc="left")) == mode.rigid
     assert any(m.rigid for m in every)  # the 7-DOF surge mode: the marking is exercised
-    as_dicts = F.mode_shape_figure({v: r.to_dict() for v, r in modal.items()})
-    assert [a.get_title(loc="left") for a in as_dicts.axes] == [
-        a.get_title(loc="left") for a in fig.axes]
+    labels = [t.get_text() for t in panels[0].get_yticklabels()]
+    first = next(iter(modal.values()))
+    assert labels == [f"{d} [{first.dof_units[d]}]" for d in first.dofs]
     decode(F.png(fig, dpi=40))
 
 

@@ -1,139 +1,140 @@
-"""How results look on the terminal: rich tables of sizing, equilibrium, modes, runs and
-verification. Reads result objects; computes nothing."""
+"""How results look on the terminal: rich tables of the equilibrium, modes, runs and
+verification. Reads the result objects (through the report's tables where the two show the
+same thing); computes nothing."""
 
 from __future__ import annotations
 
 import sys
-from typing import Any
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
+from podsim.analysis.simulation import warnings as run_warnings
+from podsim.report import tables
+from podsim.report.tables import fmt, shown
+
+if TYPE_CHECKING:
+    from podsim.analysis.modal import ModalResult
+    from podsim.analysis.simulation import RunSummary
+    from podsim.equilibrium import Equilibrium
+    from podsim.verify.compare import Verification
+
 # Wide tables when piped (rich would fold them to 80 columns).
 out = Console(width=None if sys.stdout.isatty() else 140)
 
 
-def _fmt(value: Any) -> str:
-    if isinstance(value, bool) or value is None:
-        return str(value)
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    return str(value)
+def _rich(t: tables.Table, title: str = "") -> Table:
+    """A report table as a rich table (numeric columns right-aligned)."""
+    table = Table(title=Text(title or t.caption))
+    numeric = t.numeric or [False] * len(t.headers)
+    for header, num in zip(t.headers, numeric, strict=True):
+        # Text, not markup: headers carry units in brackets ("x [m]").
+        table.add_column(Text(header), justify="right" if num else "left")
+    for row in t.rows:
+        table.add_row(*map(Text, row))
+    return table
 
 
-def print_modes(data: dict[str, Any]) -> None:
-    op = data["operating_point"]
-    table = Table(title=f"Modes of the {data['model']} model of '{op['design']}' "
-                        f"at {op['speed_m_s']:.4g} m/s")
-    for col in ("#", "f [Hz]", "f_d [Hz]", "zeta"):
-        table.add_column(col, justify="right")
-    table.add_column("description")
-    for m in data["modes"]:
-        zeta = "-" if m["damping_ratio"] is None else f"{m['damping_ratio']:.4f}"
-        fd = "-" if m["damped_frequency_hz"] is None else f"{m['damped_frequency_hz']:.4g}"
-        table.add_row(str(m["number"]), f"{m['frequency_hz']:.4g}", fd, zeta, m["description"])
+def _warn(found: Iterable[str]) -> None:
+    for w in found:
+        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
+
+
+def print_equilibrium(eq: Equilibrium) -> None:
+    """The trim, the load split and every element of ``eq``, then its warnings."""
+    out.print(_rich(tables.equilibrium_overview(eq),
+                    f"Static equilibrium of '{eq.design_name}' at {eq.speed:.4g} m/s"))
+    out.print(_rich(tables.element_table(eq), "Elements (positions from the CG)"))
+    _warn(eq.warnings)
+
+
+def print_modes(result: ModalResult) -> None:
+    """The modes of one view: frequencies, damping and description; then the shapes and the
+    kinetic-energy shares per DOF; then the warnings."""
+    op = result.operating_point
+    table = Table(title=Text(f"Modes of the {result.view} model of '{op.get('design', '')}' "
+                             f"at {float(op.get('speed_m_s', float('nan'))):.4g} m/s"))
+    for col in ("#", "f [Hz]", "f_n damped [Hz]", "ζ", "f_d [Hz]"):
+        table.add_column(Text(col), justify="right")
+    table.add_column(Text("description"))
+    for m in result.modes:
+        table.add_row(str(m.number), fmt(m.frequency_hz), fmt(m.damped_natural_frequency_hz),
+                      fmt(m.damping_ratio, ".4f"), fmt(m.damped_frequency_hz), m.description)
     out.print(table)
-    for title, key, fmt in (("Mode shapes (largest component +1)", "shape", "{:+.3f}"),
-                            ("Kinetic energy share per DOF", "energy", "{:.1%}")):
-        grid = Table(title=title)
-        grid.add_column("#", justify="right")
-        for dof, unit in data["units"].items():
-            grid.add_column(f"{dof} [{unit}]" if key == "shape" else dof, justify="right")
-        for m in data["modes"]:
-            grid.add_row(str(m["number"]), *(fmt.format(m[key][d]) for d in data["dofs"]))
+    out.print(tables.MODES_NOTE, highlight=False, markup=False)
+    for title, values, spec in (("Mode shapes (largest component +1)", "shape", "{:+.3f}"),
+                                ("Kinetic energy share per DOF", "energy", "{:.1%}")):
+        grid = Table(title=Text(title))
+        grid.add_column(Text("#"), justify="right")
+        for dof in result.dofs:
+            label = f"{dof} [{result.dof_units[dof]}]" if values == "shape" else dof
+            grid.add_column(Text(label), justify="right")
+        for m in result.modes:
+            found = getattr(m, values)
+            grid.add_row(str(m.number), *(spec.format(found[d]) for d in result.dofs))
         out.print(grid)
-    for w in data["warnings"]:
-        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
+    _warn(result.warnings)
 
 
-def print_equilibrium(data: dict[str, Any]) -> None:
-    head = Table(title=f"Static equilibrium of '{data['design']['name']}'")
-    head.add_column("quantity")
-    head.add_column("value", justify="right")
-    head.add_column("unit")
-    rows = [
-        ("mass", data["mass_kg"], "kg"), ("weight", data["weight_N"], "N"),
-        ("heave (from the reference position)", data["heave_m"], "m"),
-        ("pitch (+ nose down)", data["pitch_rad"], "rad"),
-        ("roll (+ right side down)", data["roll_rad"], "rad"),
-        ("force residual / weight", data["residual"]["force_over_weight"], ""),
-        ("cushion force", data["cushion_force_N"], "N"),
-        ("EDS force", data["eds_force_N"], "N"), ("EDS load share", data["eds_load_share"], ""),
-        ("transition speed", data["transition_speed_m_s"], "m/s"),
-        ("air mass flow", data["air_mass_flow_kg_s"], "kg/s"),
-        ("air flow / Alpha 0.2 kg/s budget", data["air_flow_over_budget"], ""),
-    ]
-    for label, value, unit in rows:
-        head.add_row(label, _fmt(value), unit)
-    out.print(head)
-    table = Table(title="Elements (positions from the CG)")
-    for col in ("name", "kind", "x [m]", "y [m]", "gap [mm]", "force [N]", "k [N/m]",
-                "c [N s/m]"):
-        table.add_column(col, justify="left" if col in ("name", "kind") else "right")
-    for e in data["elements"]:
-        table.add_row(e["name"], e["kind"], f"{e['x_m']:.3f}", f"{e['y_m']:.3f}",
-                      f"{e['gap_m'] * 1e3:.4f}", f"{e['force_N']:.1f}",
-                      f"{e['stiffness_N_per_m']:.4g}", f"{e['damping_N_s_per_m']:.4g}")
+def print_run(run: RunSummary) -> None:
+    """One maneuver run: per DOF its peak, dynamic peak, settling and peak time; the minimum
+    gaps; the warnings of :func:`podsim.analysis.simulation.warnings`."""
+    kind = "nonlinear " if run.nonlinear else ""
+    table = Table(title=Text(f"{run.name} on the {kind}{run.model} model of '{run.design}': "
+                             f"mean {run.mean_accel:.4g} m/s^2 over {run.duration:.4g} s, "
+                             f"simulated to {run.t_end:.4g} s"))
+    table.add_column(Text("signal"))
+    for col in ("unit", "peak", "dynamic peak", "settling [s]", "peak at [s]"):
+        table.add_column(Text(col), justify="left" if col == "unit" else "right")
+    for dof, unit in run.dof_units.items():
+        factor, text = shown(unit)
+        settle = ("not settled" if run.settling_cut_off.get(dof)
+                  else fmt(run.settling_time.get(dof), ".3f"))
+        table.add_row(dof, text, fmt(run.peak[dof], ".4g", factor),
+                      fmt(run.dynamic_peak.get(dof), ".4g", factor), settle,
+                      fmt(run.peak_time[dof], ".3f"))
     out.print(table)
-    for w in data["warnings"]:
-        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
-
-
-def print_run(data: dict[str, Any]) -> None:
-    e = data["maneuver"]
-    kind = "nonlinear " if e.get("nonlinear") else ""
-    table = Table(title=f"{e['name']} on the {kind}{e['model']} model of "
-                        f"'{data['design']['name']}': "
-                        f"mean {e['mean_accel_m_s2']:.4g} m/s^2 over {e['duration_s']:.4g} s, "
-                        f"simulated to {e['t_end_s']:.4g} s")
-    for col in ("signal", "peak", "dynamic peak", "settling [s]", "peak at [s]"):
-        table.add_column(col, justify="left" if col == "signal" else "right")
-    for key, peak in e["peak"].items():
-        settle = e["settling_time_s"][key]
-        dof = key.rsplit("_", 1)[0]
-        table.add_row(key, f"{peak:.4g}", f"{e['dynamic_peak'][key]:.4g}",
-                      "not settled" if settle is None else f"{settle:.3f}",
-                      f"{e['peak_time_s'][dof]:.3f}")
-    out.print(table)
-    for label, value in (("min cushion gap", e["min_cushion_gap_m"]),
-                         ("min magnet gap", e["min_magnet_gap_m"])):
+    for label, value in (("min cushion gap", run.min_cushion_gap),
+                         ("min magnet gap", run.min_magnet_gap)):
         out.print(f"{label}: {'-' if value is None else f'{value * 1e3:.4f} mm'}",
                   highlight=False)
-    for w in data["warnings"]:
-        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
+    _warn(run_warnings([run]))
 
 
-def _num(value: Any, fmt: str) -> str:
-    return "-" if value is None else format(value, fmt)
+def _num(value: Any, spec: str) -> str:
+    return "-" if value is None else format(value, spec)
 
 
-def print_verification(data: dict[str, Any]) -> None:
-    """The table, the checks, the time response and the provenance, as rich tables."""
-    table = Table(title=f"Verification of the {data['model']} model of "
-                        f"'{data['design']['name']}' (sha256 {data['design']['sha256'][:12]})")
+def print_verification(result: Verification) -> None:
+    """The table, the targets, the time response and the provenance of a verification."""
+    table = Table(title=Text(f"Verification of the {result.view} model of '{result.design}' "
+                             f"(sha256 {result.design_sha256[:12]})"))
     for col in ("#", "f ours [Hz]", "f MuJoCo [Hz]", "f symbolic [Hz]", "MuJoCo/ours-1",
                 "symbolic/ours-1", "MAC MuJoCo", "MAC symbolic"):
-        table.add_column(col, justify="right")
-    table.add_column("mode")
-    for r in data["modes"]:
-        table.add_row(str(r["mode"]), f"{r['f_ours_hz']:.6g}", f"{r['f_mujoco_hz']:.6g}",
-                      f"{r['f_symbolic_hz']:.6g}", _num(r["rel_error_mujoco"], ".2e"),
-                      _num(r["rel_error_symbolic"], ".2e"), f"{r['mac_mujoco']:.6f}",
-                      f"{r['mac_symbolic']:.6f}", r["description"])
+        table.add_column(Text(col), justify="right")
+    table.add_column(Text("mode"))
+    for r in result.rows:
+        table.add_row(str(r.number), f"{r.f_ours:.6g}", f"{r.f_mujoco:.6g}",
+                      f"{r.f_symbolic:.6g}", _num(r.err_mujoco, ".2e"),
+                      _num(r.err_symbolic, ".2e"), f"{r.mac_mujoco:.6f}",
+                      f"{r.mac_symbolic:.6f}", r.description)
     out.print(table)
-    checks = Table(title="Targets (issue 5)")
+    checks = Table(title=Text("Targets"))
     for col in ("check", "value", "limit", "result"):
-        checks.add_column(col, justify="left" if col == "check" else "right")
-    for c in data["checks"]:
-        checks.add_row(c["name"], _num(c["value"], ".3g"), f"{c['limit']:g}",
-                       "pass" if c["passed"] else "FAIL")
+        checks.add_column(Text(col), justify="left" if col == "check" else "right")
+    for c in result.checks:
+        checks.add_row(c.name, _num(c.value, ".3g"), f"{c.limit:g}",
+                       "pass" if c.passed else "FAIL")
     out.print(checks)
-    tr = data.get("time_response")
+    tr = result.time_response
     if tr:
-        grid = Table(title=f"Constant-acceleration maneuver: MuJoCo against {tr['reference']}")
+        grid = Table(title=Text("Constant-acceleration maneuver: MuJoCo against "
+                                f"{tr['reference']}"))
         for col in ("DOF", "peak", "max difference", "difference / peak"):
-            grid.add_column(col, justify="right")
+            grid.add_column(Text(col), justify="right")
         for label, row in tr["per_dof"].items():
             if row.get("quiet"):
                 grid.add_row(label, f"{row['peak']:.3g}", f"MuJoCo peak {row['mujoco_peak']:.2g}",
@@ -142,9 +143,8 @@ def print_verification(data: dict[str, Any]) -> None:
                 grid.add_row(label, f"{row['peak']:.4g}", f"{row['max_difference']:.3g}",
                              f"{row['rel']:.2e}")
         out.print(grid)
-    static = data["mujoco_static"]
-    shift = ", ".join(f"{k} {v:+.3g}" for k, v in static["shift"].items())
+    shift = ", ".join(f"{k} {v:+.3g}" for k, v in result.mujoco_static["shift"].items())
     out.print(f"MuJoCo's balance minus podsim's trim [m, rad]: {shift}", highlight=False,
               markup=False)
-    versions = ", ".join(f"{k} {v}" for k, v in data["versions"].items())
+    versions = ", ".join(f"{k} {v}" for k, v in result.versions.items())
     out.print(f"versions: {versions}", highlight=False, markup=False)

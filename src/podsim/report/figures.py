@@ -23,13 +23,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from podsim.core.constants import G0
+from podsim.core.kinds import ElementKind
 
 if TYPE_CHECKING:
     import xarray as xr
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-    from podsim.analysis.modal import ModalResult
+    from podsim.analysis.modal import ModalResult, Mode
     from podsim.design.schema import Design
     from podsim.equilibrium import Equilibrium
 
@@ -275,39 +276,35 @@ def _front_view(ax: Axes, design: Design) -> None:
 # ---------------------------------------------------------------- mode shapes
 
 
-def mode_shape_figure(modal_results: Mapping[str, ModalResult | Mapping[str, Any]]) -> Figure:
+def mode_shape_figure(modal_results: Mapping[str, ModalResult]) -> Figure:
     """Bar charts of every mode shape per view (largest component +1), titled with the
     undamped frequency, damping ratio and description; rigid modes drawn grey and hatched.
 
-    ``modal_results`` maps a view name to its :class:`~podsim.analysis.modal.ModalResult`
-    (or the ``to_dict()`` of one, as stored in a study summary).
+    ``modal_results`` maps a view name to its :class:`~podsim.analysis.modal.ModalResult`.
     """
-    data = {view: (r if isinstance(r, Mapping) else r.to_dict())
-            for view, r in modal_results.items()}
-    if not data:
+    if not modal_results:
         raise ValueError("mode_shape_figure needs at least one view's modal result")
-    rows = [max(1, math.ceil(len(d["modes"]) / _MODE_COLUMNS)) for d in data.values()]
+    rows = [max(1, math.ceil(len(r.modes) / _MODE_COLUMNS)) for r in modal_results.values()]
     fig = new_figure(14.0, 0.6 + 2.9 * sum(rows))
-    subs = fig.subfigures(len(data), 1, height_ratios=rows, squeeze=False)[:, 0]
-    for sub, (view, d), nrow in zip(subs, data.items(), rows, strict=True):
-        sub.suptitle(f"{view}: {len(d['modes'])} modes", fontweight="bold")
+    subs = fig.subfigures(len(modal_results), 1, height_ratios=rows, squeeze=False)[:, 0]
+    for sub, (view, result), nrow in zip(subs, modal_results.items(), rows, strict=True):
+        sub.suptitle(f"{view}: {len(result.modes)} modes", fontweight="bold")
         axes = sub.subplots(nrow, _MODE_COLUMNS, squeeze=False, sharey=True)
-        dofs = list(d["dofs"])
-        units = d.get("units", {})
+        dofs = list(result.dofs)
+        units = result.dof_units
         for k, ax in enumerate(axes.flat):
-            if k >= len(d["modes"]):
+            if k >= len(result.modes):
                 ax.set_axis_off()
                 continue
-            _mode_bars(ax, d["modes"][k], dofs)
+            _mode_bars(ax, result.modes[k], dofs)
             if k % _MODE_COLUMNS == 0:
-                ax.set_yticks(range(len(dofs)),
-                              [f"{x} [{units[x]}]" if x in units else x for x in dofs])
+                ax.set_yticks(range(len(dofs)), [f"{x} [{units[x]}]" for x in dofs])
     return fig
 
 
-def _mode_bars(ax: Axes, mode: Mapping[str, Any], dofs: list[str]) -> None:
-    values = [float(mode["shape"][d]) for d in dofs]
-    rigid = bool(mode.get("rigid"))
+def _mode_bars(ax: Axes, mode: Mode, dofs: list[str]) -> None:
+    values = [float(mode.shape[d]) for d in dofs]
+    rigid = mode.rigid
     colours = ["0.6" if rigid else _DOF_COLOURS.get(d.split("_")[0], "#1f77b4") for d in dofs]
     ax.barh(range(len(dofs)), values, color=colours, hatch="//" if rigid else None,
             edgecolor="0.3", lw=0.5)
@@ -315,10 +312,10 @@ def _mode_bars(ax: Axes, mode: Mapping[str, Any], dofs: list[str]) -> None:
     ax.set_xlim(-1.15, 1.15)
     ax.set_xlabel("shape component", fontsize=8)
     ax.set_ylim(len(dofs) - 0.5, -0.5)  # first DOF on top
-    zeta = mode.get("damping_ratio")
-    head = f"mode {mode['number']}: {mode['frequency_hz']:.3g} Hz"
+    zeta = mode.damping_ratio
+    head = f"mode {mode.number}: {mode.frequency_hz:.3g} Hz"
     head += " (rigid)" if rigid else (f", ζ {zeta:.3f}" if zeta is not None else "")
-    wrapped = textwrap.fill(str(mode.get("description", "")), 44)
+    wrapped = textwrap.fill(mode.description, 44)
     ax.set_title(f"{head}\n{wrapped}", fontsize=8.5, loc="left")
     ax.grid(axis="x", lw=0.4, alpha=0.5)
     ax.tick_params(labelsize=8)
@@ -431,8 +428,11 @@ def magnet_figure(runs: Mapping[str, xr.Dataset], direction: str) -> Figure:
     return fig
 
 
-def _min_gap(ds: xr.Dataset, kinds: set[str]) -> np.ndarray | None:
-    mask = np.isin(np.asarray(ds["gap_kind"].values).astype(str), list(kinds))
+def _min_gap(ds: xr.Dataset, magnets: bool) -> np.ndarray | None:
+    """The smallest magnet-array gap (``magnets``) or cushion gap at each time."""
+    kinds = [ElementKind(str(k)) for k in ds["gap_kind"].values]
+    mask = np.array([k.is_magnet if magnets else k is ElementKind.CUSHION for k in kinds],
+                    dtype=bool)
     if not mask.any():
         return None
     return np.asarray(ds["gap"].values)[:, mask].min(axis=1)
@@ -466,8 +466,8 @@ def gap_figure(runs: Mapping[str, xr.Dataset]) -> Figure:
     dirs = _directions(runs)
     fig = new_figure(6.0 * len(dirs), 7.0)
     axes = fig.subplots(2, len(dirs), sharex=True, sharey="row", squeeze=False)
-    for row, (kinds, what) in enumerate((({"cushion"}, "smallest cushion gap"),
-                                         ({"eds", "magnet"}, "smallest magnet gap"))):
+    for row, (magnets, what) in enumerate(((False, "smallest cushion gap"),
+                                           (True, "smallest magnet gap"))):
         smallest = []
         for col, direction in enumerate(dirs):
             chosen = _select(runs, direction)
@@ -475,7 +475,7 @@ def gap_figure(runs: Mapping[str, xr.Dataset]) -> Figure:
             ax = axes[row, col]
             low = math.inf
             for name, ds in chosen.items():
-                gap = _min_gap(ds, kinds)
+                gap = _min_gap(ds, magnets)
                 if gap is not None:
                     low = min(low, float(gap.min()) * 1e3)
                     ax.plot(ds["time"].values, gap * 1e3, **_style(ds),
@@ -526,7 +526,7 @@ def profile_figure(runs: Mapping[str, xr.Dataset]) -> Figure:
 
 
 def study_figures(design: Design, equilibrium: Equilibrium,
-                  modal_results: Mapping[str, ModalResult | Mapping[str, Any]],
+                  modal_results: Mapping[str, ModalResult],
                   runs: Mapping[str, xr.Dataset] | None = None, dpi: int = 100
                   ) -> dict[str, bytes]:
     """Every figure of a study as PNG bytes, keyed by name (see :func:`caption`):

@@ -3,7 +3,7 @@
 Everything is inside the file: inline CSS, the figures as ``data:image/png;base64`` URIs, no
 script, no font, no link to anything outside, so it opens offline and can be mailed or
 archived as it is. It carries no date, so the same study gives the same bytes. Every piece of
-text from the summary is escaped (:func:`html.escape`).
+text from the results is escaped (:func:`html.escape`).
 """
 
 from __future__ import annotations
@@ -11,11 +11,14 @@ from __future__ import annotations
 import base64
 import html
 import struct
-from collections.abc import Mapping, Sequence
-from typing import Any
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
 
 from podsim.report import tables
 from podsim.report.tables import Table
+
+if TYPE_CHECKING:
+    from podsim.study import StudySummary
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -45,21 +48,17 @@ p.note { color: #555; font-size: 0.9em; }
 """
 
 
-def render_html(summary: Mapping[str, Any], figures: Mapping[str, bytes], *,
-                captions: Mapping[str, str] | None = None,
-                sizing_rows: Sequence[Any] | None = None) -> str:
+def render_html(summary: StudySummary, figures: Mapping[str, bytes], *,
+                captions: Mapping[str, str] | None = None) -> str:
     """The study report as one HTML document.
 
     Parameters
     ----------
-    summary : the study's summary (as written to ``summary.json``): ``podsim_version``,
-        ``design`` {``name``, ``sha256``}, and any of ``sizing``, ``equilibrium``,
-        ``stiffness``, ``modal_analysis``, ``maneuvers``, ``claims``, ``verification``,
-        ``warnings``; absent sections are left out.
+    summary : StudySummary
+        What the study found (:func:`podsim.study.run_study`); sections without content (no
+        maneuvers, no claims, no verification, no warnings) are left out or say so.
     figures : figure name -> PNG bytes, shown in this order.
     captions : figure name -> caption; default :func:`podsim.report.figures.caption`.
-    sizing_rows : the sizing report's labelled rows (``label``, ``value``, ``unit``); without
-        them the sizing table is built from ``summary["sizing"]`` and its key suffixes.
 
     Returns
     -------
@@ -73,44 +72,42 @@ def render_html(summary: Mapping[str, Any], figures: Mapping[str, bytes], *,
     """
     from podsim.report.figures import caption as default_caption
 
-    name = str(summary.get("design", {}).get("name", "design"))
     sections: list[tuple[str, str, str]] = []  # (id, heading, body)
     sections.append(("provenance", "Provenance", _provenance(summary)))
-    if "sizing" in summary or sizing_rows is not None:
-        sections.append(("sizing", "Sizing", _table(tables.sizing_table(summary, sizing_rows))))
-    if "equilibrium" in summary:
-        sections.append(("equilibrium", "Static equilibrium",
-                         _table(tables.equilibrium_overview(summary))
-                         + _table(tables.element_table(summary))))
+    sections.append(("sizing", "Sizing", _table(tables.sizing_table(summary.sizing))))
+    sections.append(("equilibrium", "Static equilibrium",
+                     _table(tables.equilibrium_overview(summary.equilibrium))
+                     + _table(tables.element_table(summary.equilibrium))))
+    if summary.stiffness:
         sections.append(("stiffness", "Stiffness and damping per element kind",
-                         _table(tables.stiffness_table(summary))))
-    modes = tables.modes_tables(summary)
-    if modes:
-        body = "".join(f"<h3>{_e(view)}</h3>" + _table(t) for view, t in modes.items())
+                         _table(tables.stiffness_table(summary.stiffness))))
+    if summary.modes:
+        body = "".join(f"<h3>{_e(view)}</h3>" + _table(tables.modes_table(result))
+                       for view, result in summary.modes.items())
+        body += f'<p class="note">{_e(tables.MODES_NOTE)}</p>'
         sections.append(("modes", "Modes", body))
-    maneuvers = tables.maneuver_tables(summary)
-    checked = tables.nonlinear_table(summary)
+    maneuvers = tables.maneuver_tables(summary.maneuvers)
+    checked = tables.nonlinear_table(summary.maneuvers)
     maneuvers += [checked] if checked is not None else []
-    settings = tables.settings_table(summary)
-    if maneuvers or settings is not None:
-        body = (_table(settings) if settings is not None else "") + "".join(
+    if maneuvers:
+        body = _table(tables.settings_table(summary.settings, summary.maneuvers)) + "".join(
             _table(t) for t in maneuvers)
         sections.append(("maneuvers", "Maneuvers", body))
     sections.append(("claims", "The paper's claims 4–6", _claims(summary)))
-    checks = tables.verification_tables(summary)
-    skipped = (summary.get("verification") or {}).get("skipped")
-    if checks or skipped:
-        body = "".join(_table(t) for t in checks) or f"<p>Not run: {_e(skipped)}</p>"
+    checks = tables.verification_tables(summary.verification)
+    if checks or summary.verification_skipped:
+        body = "".join(_table(t) for t in checks) or (
+            f"<p>Not run: {_e(summary.verification_skipped)}</p>")
         sections.append(("verification", "Verification against MuJoCo and sympy", body))
-    found = tables.warnings(summary)
-    if found:
-        items = "".join(f"<li>{_e(w)}</li>" for w in found)
+    if summary.warnings:
+        items = "".join(f"<li>{_e(w)}</li>" for w in summary.warnings)
         sections.append(("warnings", "Warnings", f'<ul class="warnings">{items}</ul>'))
     if figures:
         caps = captions or {}
         body = "".join(_figure(n, data, caps.get(n) or default_caption(n))
                        for n, data in figures.items())
         sections.append(("figures", "Figures", body))
+    name = summary.design.name
     nav = "".join(f'<li><a href="#{sid}">{_e(head)}</a></li>' for sid, head, _ in sections)
     content = "".join(f'<section id="{sid}"><h2>{_e(head)}</h2>{body}</section>'
                       for sid, head, body in sections)
@@ -126,22 +123,8 @@ def _e(text: Any) -> str:
     return html.escape(str(text), quote=True)
 
 
-def _provenance(summary: Mapping[str, Any]) -> str:
-    design = summary.get("design", {})
-    rows = [("podsim version", summary.get("podsim_version", "unknown")),
-            ("design", design.get("name", "unknown")),
-            ("design sha256", design.get("sha256", "unknown"))]
-    if design.get("source") is not None:
-        rows.append(("design source", design["source"]))
-    views = list(summary.get("modal_analysis", {}))
-    if views:
-        rows.append(("models", ", ".join(views)))
-    solvers = sorted({str(m["solver"]) for m in summary.get("maneuvers") or [] if "solver" in m}
-                     | ({str(summary["maneuver_settings"]["solver"])}
-                        if "solver" in summary.get("maneuver_settings", {}) else set()))
-    if solvers:
-        rows.append(("time solver", ", ".join(solvers)))
-    items = "".join(f"<dt>{_e(k)}</dt><dd>{_e(v)}</dd>" for k, v in rows)
+def _provenance(summary: StudySummary) -> str:
+    items = "".join(f"<dt>{_e(k)}</dt><dd>{_e(v)}</dd>" for k, v in tables.provenance(summary))
     return (f'<dl class="prov">{items}</dl><p class="note">SI inside, mm and mrad at the edges; '
             "pitch positive nose down. This report carries no date: the same design and "
             "podsim version give the same file.</p>")
@@ -159,8 +142,8 @@ def _table(t: Table) -> str:
             f"<tbody>{body}</tbody></table></div>")
 
 
-def _claims(summary: Mapping[str, Any]) -> str:
-    t = tables.claims_table(summary)
+def _claims(summary: StudySummary) -> str:
+    t = tables.claims_table(summary.claims)
     if t is None:
         return '<p class="note">No claims were judged in this study.</p>'
     classes = {"holds": "holds", "does not hold": "fails", "not judged": "unjudged"}

@@ -1,90 +1,103 @@
 """The study report as Markdown (``report.md``): the same tables as the HTML report, with the
-figures linked as ``figures/NAME.png`` beside it."""
+figures linked as ``figures/NAME.png`` beside it.
+
+Text from the results is written so that Markdown shows it as it is, without HTML entities:
+characters Markdown would read as markup (``<``, ``>``, ``|``, ``*``, a backtick, a backslash,
+``]`` where it would close a link, and ``&`` where it would start an entity) are escaped with a
+backslash, which CommonMark allows before any ASCII punctuation. Units in brackets (``x [m]``)
+stay as they are: without a link after them brackets are plain text.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
-from typing import Any
+import re
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from podsim.report import tables
 from podsim.report.tables import Table
 
+if TYPE_CHECKING:
+    from podsim.study import StudySummary
 
-def render_markdown(summary: Mapping[str, Any], sizing_rows: Sequence[Any] | None = None,
-                    figures: Iterable[str] = ()) -> str:
+#: Characters escaped with a backslash wherever they appear.
+_MARKUP = re.compile(r"([\\|<>*`])")
+#: A closing bracket that would make a link or an image of the text before it.
+_LINK = re.compile(r"\](?=[(\[:])")
+#: An ampersand that would start an entity reference (``&amp;``, ``&#60;``).
+_ENTITY = re.compile(r"&(?=#?\w+;)")
+
+
+def render_markdown(summary: StudySummary, figures: Iterable[str] = ()) -> str:
     """The study report in Markdown.
 
     Parameters
     ----------
-    summary : the study's summary (see :func:`podsim.report.html.render_html`); absent
-        sections are left out.
-    sizing_rows : the sizing report's labelled rows (``label``, ``value``, ``unit``); without
-        them the sizing table is built from ``summary["sizing"]``.
+    summary : StudySummary
+        What the study found (:func:`podsim.study.run_study`); sections without content are
+        left out or say so.
     figures : names of the figures written as ``figures/NAME.png`` next to the report.
 
     Returns
     -------
     str
-        The Markdown text, ending in a newline.
+        The Markdown text, ending in a newline; it contains no HTML (tags or entities).
     """
     from podsim.report.figures import caption
 
-    design = summary.get("design", {})
-    lines = [f"# podsim study: {design.get('name', 'design')}", "",
-             f"podsim {summary.get('podsim_version', 'unknown')}, design sha256 "
-             f"`{design.get('sha256', 'unknown')}`.", ""]
-    if "sizing" in summary or sizing_rows is not None:
-        lines += ["## Sizing", "", *_table(tables.sizing_table(summary, sizing_rows)), ""]
-    if "equilibrium" in summary:
-        e = summary["equilibrium"]
-        lines += ["## Static equilibrium", "",
-                  f"Heave {e['heave_m']:.6g} m, pitch {e['pitch_rad']:.6g} rad (+ nose down), "
-                  f"roll {e['roll_rad']:.6g} rad; force residual "
-                  f"{e['residual']['force_over_weight']:.2e} of the weight.", "",
-                  *_table(tables.element_table(summary)), "",
-                  "## Stiffness and damping per element kind", "",
-                  *_table(tables.stiffness_table(summary)), ""]
-    for view, t in tables.modes_tables(summary).items():
-        lines += [f"## Modes: {view}", "", *_table(t), ""]
-    maneuvers = tables.maneuver_tables(summary)
-    checked = tables.nonlinear_table(summary)
+    eq = summary.equilibrium
+    lines = [f"# podsim study: {_cell(summary.design.name)}", "",
+             f"podsim {_cell(summary.podsim_version)}, design sha256 "
+             f"`{summary.design.sha256}`.", "",
+             "## Sizing", "", *_table(tables.sizing_table(summary.sizing)), "",
+             "## Static equilibrium", "",
+             f"Heave {eq.heave:.6g} m, pitch {eq.pitch:.6g} rad (+ nose down), "
+             f"roll {eq.roll:.6g} rad; force residual {eq.residual_over_weight:.2e} of the "
+             "weight.", "", *_table(tables.equilibrium_overview(eq)), "",
+             *_table(tables.element_table(eq)), ""]
+    if summary.stiffness:
+        lines += ["## Stiffness and damping per element kind", "",
+                  *_table(tables.stiffness_table(summary.stiffness)), ""]
+    for view, result in summary.modes.items():
+        lines += [f"## Modes: {view}", "", *_table(tables.modes_table(result)), ""]
+    if summary.modes:
+        lines += [_cell(tables.MODES_NOTE), ""]
+    maneuvers = tables.maneuver_tables(summary.maneuvers)
+    checked = tables.nonlinear_table(summary.maneuvers)
     maneuvers += [checked] if checked is not None else []
-    settings = tables.settings_table(summary)
-    if maneuvers or settings is not None:
+    if maneuvers:
         lines += ["## Maneuvers", ""]
-        for t in ([settings] if settings is not None else []) + maneuvers:
-            lines += [f"**{t.caption}**", "", *_table(t), ""]
-    claims = tables.claims_table(summary)
+        for t in [tables.settings_table(summary.settings, summary.maneuvers), *maneuvers]:
+            lines += [f"**{_cell(t.caption)}**", "", *_table(t), ""]
+    claims = tables.claims_table(summary.claims)
     lines += ["## The paper's claims 4–6", ""]
     lines += ([*_table(claims), ""] if claims is not None
               else ["No claims were judged in this study.", ""])
-    checks = tables.verification_tables(summary)
-    skipped = (summary.get("verification") or {}).get("skipped")
-    if checks or skipped:
+    checks = tables.verification_tables(summary.verification)
+    if checks or summary.verification_skipped:
         lines += ["## Verification against MuJoCo and sympy", ""]
         for t in checks:
-            lines += [f"**{t.caption}**", "", *_table(t), ""]
+            lines += [f"**{_cell(t.caption)}**", "", *_table(t), ""]
         if not checks:
-            lines += [f"Not run: {_cell(str(skipped))}", ""]
-    found = tables.warnings(summary)
-    if found:
-        lines += ["## Warnings", "", *(f"- {_cell(w)}" for w in found), ""]
+            lines += [f"Not run: {_cell(str(summary.verification_skipped))}", ""]
+    if summary.warnings:
+        lines += ["## Warnings", "", *(f"- {_cell(w)}" for w in summary.warnings), ""]
     names = list(figures)
     if names:
         lines += ["## Figures", ""]
         for name in names:
-            alt = _cell(caption(name)).replace("[", "\\[").replace("]", "\\]")
-            lines += [f"![{alt}](figures/{name}.png)", "",
-                      f"*{name}*: {_cell(caption(name))}", ""]
+            lines += [f"![{_cell(caption(name))}](figures/{name}.png)", "",
+                      f"*{_cell(name)}*: {_cell(caption(name))}", ""]
     while lines and not lines[-1]:
         lines.pop()
     return "\n".join(lines) + "\n"
 
 
 def _cell(text: str) -> str:
-    """Text for a table cell or line: pipes escaped, no line breaks, no raw HTML tags."""
-    return (str(text).replace("|", "\\|").replace("\r", " ").replace("\n", " ")
-            .replace("<", "&lt;").replace(">", "&gt;"))
+    """Text for a table cell or line, shown as it is: no line breaks, markup characters
+    escaped with a backslash (no HTML entities)."""
+    flat = str(text).replace("\r", " ").replace("\n", " ")
+    return _LINK.sub(r"\\]", _ENTITY.sub(r"\\&", _MARKUP.sub(r"\\\1", flat)))
 
 
 def _table(t: Table) -> list[str]:

@@ -1,31 +1,34 @@
-"""The tables both reports share: a study ``summary`` turned into rows of formatted cells.
+"""The tables both reports share: a study's result objects turned into rows of text cells.
 
-Units at the edge happen here: displacements in mm, angles in mrad, gaps in mm; the summary
-itself stays SI. A :class:`Table` holds plain text cells; the HTML renderer escapes them, the
-Markdown renderer escapes its pipe characters. Missing sections give ``None`` or empty lists,
-so a summary from an older study (no maneuvers, no claims) still renders.
+Units at the edge happen here, read from each result's declared units
+(:mod:`podsim.core.results`): displacements and gaps in mm, angles in mrad, the rest in SI; the
+results themselves stay SI. A :class:`Table` holds plain text cells; the HTML renderer escapes
+them, the Markdown renderer escapes what Markdown would read as markup.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-#: The seven 7-DOF output keys of a maneuver's measures (issue 4), in display order.
-DOF_KEYS = ("body_surge_m", "body_heave_m", "body_pitch_rad", "front_surge_m",
-            "front_heave_m", "rear_surge_m", "rear_heave_m")
+from podsim.core.kinds import ElementKind
+from podsim.core.results import Result, fields_of, note, quantity, unit_of
 
-#: Unit suffixes of summary keys, longest first (so ``_m_s`` wins over ``_s``).
-_SUFFIX_UNITS = (("_N_s_per_m", "N s/m"), ("_N_per_m", "N/m"), ("_kg_m2", "kg m²"),
-                 ("_kg_s", "kg/s"), ("_m_s3", "m/s³"), ("_m_s2", "m/s²"), ("_m_s", "m/s"),
-                 ("_N_m", "N m"),
-                 ("_Pa", "Pa"), ("_kg", "kg"), ("_Hz", "Hz"), ("_rad", "rad"), ("_W", "W"),
-                 ("_N", "N"), ("_m", "m"), ("_s", "s"))
-#: SI unit -> (factor, display unit) for small motions.
-_DISPLAY = {"m": (1e3, "mm"), "rad": (1e3, "mrad"), "s": (1.0, "s")}
-_SKIP_SIZING = {"podsim_version", "design", "warnings"}
+if TYPE_CHECKING:
+    from podsim.analysis.claims import Claim
+    from podsim.analysis.modal import ModalResult
+    from podsim.analysis.simulation import RunSummary
+    from podsim.equilibrium import Equilibrium
+    from podsim.models.linear import LinearModel
+    from podsim.sizing import SizingReport
+    from podsim.study import StudySettings, StudySummary
+    from podsim.verify.compare import Verification
+
+#: SI unit -> (factor, shown unit) for the small motions of a pod.
+_SMALL = {"m": (1e3, "mm"), "rad": (1e3, "mrad")}
+_PRETTY = {"1": "", "m/s^2": "m/s²", "m/s^3": "m/s³", "kg m^2": "kg m²"}
 
 
 @dataclass(frozen=True)
@@ -38,6 +41,19 @@ class Table:
     caption: str = ""
 
 
+@dataclass(frozen=True)
+class StiffnessRow(Result):
+    """The elements of one kind in a linear model: how many, and their summed stiffness and
+    damping."""
+
+    kind: ElementKind = field(metadata=note("the element kind"))
+    count: int = field(metadata=note("how many elements of the kind"))
+    stiffness: float = field(metadata=quantity("N/m", "summed stiffness"))
+    stiffness_min: float = field(metadata=quantity("N/m", "smallest stiffness of one element"))
+    stiffness_max: float = field(metadata=quantity("N/m", "largest stiffness of one element"))
+    damping: float = field(metadata=quantity("N s/m", "summed damping"))
+
+
 def fmt(value: Any, spec: str = ".4g", scale: float = 1.0) -> str:
     """A cell: numbers formatted with ``spec`` after multiplying by ``scale``; None -> '–'."""
     if value is None:
@@ -47,99 +63,100 @@ def fmt(value: Any, spec: str = ".4g", scale: float = 1.0) -> str:
     if isinstance(value, int | float):
         v = float(value) * scale
         if not math.isfinite(v):
-            return "–"
+            return "∞" if v > 0 else ("−∞" if v < 0 else "–")
         if isinstance(value, int) and scale == 1.0:
             return str(value)
         return format(v, spec)
+    if isinstance(value, list | tuple | set | frozenset):
+        if not value:
+            return "–"
+        return ", ".join(sorted(map(str, value)) if isinstance(value, set | frozenset)
+                         else map(str, value))
     return str(value)
 
 
-def split_unit(key: str) -> tuple[str, str]:
-    """``'transition_speed_m_s'`` -> (``'transition speed'``, ``'m/s'``); dotted parts (a pad
-    or module name) go to the label in brackets."""
-    head, _, tail = key.partition(".")
-    unit = ""
-    for suffix, name in _SUFFIX_UNITS:
-        if head.endswith(suffix):
-            head, unit = head[: -len(suffix)], name
-            break
-    label = head.replace("_", " ")
-    return (f"{label} ({tail})" if tail else label), unit
+def shown(unit: str | None) -> tuple[float, str]:
+    """(factor, unit as shown) for an SI unit: m -> mm, rad -> mrad, m/s^2 -> m/s², 1 -> ''."""
+    if unit is None:
+        return 1.0, ""
+    if unit in _SMALL:
+        return _SMALL[unit]
+    return 1.0, _PRETTY.get(unit, unit)
 
 
-def dof_heading(key: str) -> tuple[str, float, str]:
-    """``'body_pitch_rad'`` -> (``'body pitch'``, 1e3, ``'mrad'``): label, factor, unit."""
-    label, unit = split_unit(key)
-    factor, shown = _DISPLAY.get(unit, (1.0, unit))
-    return label, factor, shown
+def _quantity(obj: Any, name: str, label: str, spec: str = ".6g", note: str = "",
+              small: bool = False) -> list[str]:
+    """A row of ``[label, value, unit]`` for a result's field, in its declared unit (mm and
+    mrad for ``small`` motions)."""
+    unit = unit_of(obj, name)
+    factor, text = shown(unit) if small else (1.0, shown(unit)[1])
+    return [label, fmt(getattr(obj, name), spec, factor), f"{text} {note}".strip()]
 
 
-def sizing_table(summary: Mapping[str, Any], rows: Sequence[Any] | None = None) -> Table:
-    """The sizing report: from its labelled rows when given (objects with ``label``, ``value``,
-    ``unit``), else from ``summary["sizing"]`` with the unit read from each key's suffix."""
-    out: list[list[str]] = []
-    if rows is not None:
-        out = [[str(r.label).strip(), fmt(r.value, ".6g"), str(r.unit)] for r in rows]
-    else:
-        for key, value in _flat(summary.get("sizing", {})):
-            label, unit = split_unit(key)
-            out.append([label, fmt(value, ".6g"), unit])
-    return Table(["quantity", "value", "unit"], out, [False, True, False])
+def sizing_table(sizing: SizingReport) -> Table:
+    """The sizing report's labelled rows."""
+    rows = [[str(r.label).strip(), fmt(r.value, ".6g"), str(r.unit)] for r in sizing.rows]
+    return Table(["quantity", "value", "unit"], rows, [False, True, False])
 
 
-def _flat(data: Mapping[str, Any], prefix: str = "") -> Iterable[tuple[str, Any]]:
-    for key, value in data.items():
-        if not prefix and key in _SKIP_SIZING:
-            continue
-        if isinstance(value, Mapping):
-            yield from _flat(value, f"{prefix}{key}.")
-        elif not isinstance(value, list | tuple):
-            yield f"{prefix}{key}", value
-
-
-def equilibrium_overview(summary: Mapping[str, Any]) -> Table:
+def equilibrium_overview(eq: Equilibrium) -> Table:
     """Trim and load split at the static equilibrium."""
-    e = summary["equilibrium"]
-    res = e.get("residual", {})
     rows = [
-        ["heave", fmt(e.get("heave_m"), ".5g", 1e3), "mm (+ up)"],
-        ["pitch", fmt(e.get("pitch_rad"), ".5g", 1e3), "mrad (+ nose down)"],
-        ["roll", fmt(e.get("roll_rad"), ".5g", 1e3), "mrad (+ right side down)"],
-        ["force residual / weight", fmt(res.get("force_over_weight"), ".2e"), ""],
-        ["cushion force", fmt(e.get("cushion_force_N"), ".6g"), "N"],
-        ["EDS force", fmt(e.get("eds_force_N"), ".6g"), "N"],
-        ["EDS load share", fmt(e.get("eds_load_share"), ".4g"), ""],
-        ["air mass flow", fmt(e.get("air_mass_flow_kg_s"), ".4g"), "kg/s"],
-        ["transition speed", fmt(e.get("transition_speed_m_s"), ".4g"), "m/s"],
+        _quantity(eq, "mass", "mass"),
+        _quantity(eq, "weight", "weight"),
+        _quantity(eq, "heave", "heave", ".5g", "(+ up)", small=True),
+        _quantity(eq, "pitch", "pitch", ".5g", "(+ nose down)", small=True),
+        _quantity(eq, "roll", "roll", ".5g", "(+ right side down)", small=True),
+        _quantity(eq, "residual_over_weight", "force residual / weight", ".2e"),
+        _quantity(eq, "cushion_force", "cushion force"),
+        _quantity(eq, "eds_force", "EDS force"),
+        _quantity(eq, "eds_load_share", "EDS load share", ".4g"),
+        _quantity(eq, "air_mass_flow", "air mass flow", ".4g"),
+        _quantity(eq, "air_flow_over_budget", "air flow / Hyperloop Alpha's budget", ".4g"),
+        _quantity(eq, "transition_speed", "transition speed", ".4g"),
     ]
     return Table(["quantity", "value", "unit"], rows, [False, True, False])
 
 
-def element_table(summary: Mapping[str, Any]) -> Table:
+def element_table(eq: Equilibrium) -> Table:
     """Every cushion and magnet array at the equilibrium."""
-    rows = [[el["name"], el["kind"], fmt(el["x_m"], ".3f"), fmt(el["y_m"], ".3f"),
-             fmt(el["gap_m"], ".4f", 1e3), fmt(el["force_N"], ".1f"),
-             fmt(el["stiffness_N_per_m"], ".4g"), fmt(el["damping_N_s_per_m"], ".4g")]
-            for el in summary["equilibrium"]["elements"]]
+    rows = [[el.name, str(el.kind), fmt(el.x, ".3f"), fmt(el.y, ".3f"),
+             fmt(el.gap, ".4f", 1e3), fmt(el.force, ".1f"), fmt(el.stiffness, ".4g"),
+             fmt(el.damping, ".4g")]
+            for el in eq.elements]
     return Table(["element", "kind", "x [m]", "y [m]", "gap [mm]", "force [N]", "k [N/m]",
                   "c [N s/m]"], rows, [False, False] + [True] * 6)
 
 
-def stiffness_rows(model: Any) -> list[dict[str, Any]]:
-    """Per element kind of a linear model: count, summed and extreme k [N/m], summed c [N s/m].
+def stiffness_rows(model: LinearModel) -> list[StiffnessRow]:
+    """Per element kind of a linear model: count, summed and extreme k, summed c.
 
-    For the study to put in ``summary["stiffness"]`` (e.g. from the 7-DOF view, which holds
-    every kind: cushion, eds, link-vertical, link-longitudinal, drive).
+    Parameters
+    ----------
+    model : LinearModel
+        E.g. the 7-DOF view, which holds every kind.
+
+    Returns
+    -------
+    list of StiffnessRow
+        In the order the kinds first appear.
     """
-    kinds: dict[str, list[Any]] = {}
+    kinds: dict[ElementKind, list[Any]] = {}
     for el in model.elements:
-        kinds.setdefault(el.kind, []).append(el)
-    return [{"kind": kind, "count": len(els),
-             "stiffness_N_per_m": float(sum(e.stiffness for e in els)),
-             "stiffness_min_N_per_m": float(min(e.stiffness for e in els)),
-             "stiffness_max_N_per_m": float(max(e.stiffness for e in els)),
-             "damping_N_s_per_m": float(sum(e.damping for e in els))}
+        kinds.setdefault(ElementKind(el.kind), []).append(el)
+    return [StiffnessRow(kind, len(els), float(sum(e.stiffness for e in els)),
+                         float(min(e.stiffness for e in els)),
+                         float(max(e.stiffness for e in els)),
+                         float(sum(e.damping for e in els)))
             for kind, els in kinds.items()]
+
+
+def stiffness_table(rows: Sequence[StiffnessRow]) -> Table:
+    """Stiffness and damping per element kind (see :func:`stiffness_rows`)."""
+    cells = [[str(r.kind), fmt(r.count), fmt(r.stiffness), fmt(r.stiffness_min),
+              fmt(r.stiffness_max), fmt(r.damping)] for r in rows]
+    return Table(["kind", "count", "k total [N/m]", "k min [N/m]", "k max [N/m]",
+                  "c total [N s/m]"], cells, [False] + [True] * 5)
 
 
 def _shape(value: float) -> str:
@@ -148,177 +165,157 @@ def _shape(value: float) -> str:
     return "+0.000" if text == "-0.000" else text
 
 
-def stiffness_table(summary: Mapping[str, Any]) -> Table:
-    """``summary["stiffness"]`` (see :func:`stiffness_rows`) or, without it, the same figures
-    from the equilibrium's cushions and arrays."""
-    given = summary.get("stiffness")
-    if given is None:
-        by_kind: dict[str, list[Mapping[str, Any]]] = {}
-        for el in summary["equilibrium"]["elements"]:
-            by_kind.setdefault(el["kind"], []).append(el)
-        given = [{"kind": kind, "count": len(els),
-                  "stiffness_N_per_m": sum(e["stiffness_N_per_m"] for e in els),
-                  "stiffness_min_N_per_m": min(e["stiffness_N_per_m"] for e in els),
-                  "stiffness_max_N_per_m": max(e["stiffness_N_per_m"] for e in els),
-                  "damping_N_s_per_m": sum(e["damping_N_s_per_m"] for e in els)}
-                 for kind, els in by_kind.items()]
-    rows = [[str(r["kind"]), fmt(r.get("count")), fmt(r.get("stiffness_N_per_m")),
-             fmt(r.get("stiffness_min_N_per_m")), fmt(r.get("stiffness_max_N_per_m")),
-             fmt(r.get("damping_N_s_per_m"))] for r in given]
-    return Table(["kind", "count", "k total [N/m]", "k min [N/m]", "k max [N/m]",
-                  "c total [N s/m]"], rows, [False] + [True] * 5)
+#: What the frequency columns of a modes table mean (the reports print it under the table).
+MODES_NOTE = ("f: undamped natural frequency. f_n damped: |λ|/2π of the matched damped "
+              "eigenvalue λ; ζ = −Re λ/|λ|; f_d = Im λ/2π = f_n damped √(1 − ζ²). The damping "
+              "couples the modes, so f_n damped differs slightly from f (up or down), and f_d "
+              "may exceed f; f_d never exceeds f_n damped.")
 
 
-def modes_tables(summary: Mapping[str, Any]) -> dict[str, Table]:
-    """One table per view of ``summary["modal_analysis"]``: f, ζ, shape per DOF, description."""
-    out = {}
-    for view, data in summary.get("modal_analysis", {}).items():
-        dofs = list(data["dofs"])
-        rows = []
-        for m in data["modes"]:
-            zeta = "–" if m["damping_ratio"] is None else f"{m['damping_ratio']:.4f}"
-            rows.append([str(m["number"]), f"{m['frequency_hz']:.4g}", zeta,
-                         *(_shape(m["shape"][d]) for d in dofs), str(m["description"])])
-        out[view] = Table(["#", "f [Hz]", "zeta", *dofs, "description"], rows,
-                          [True] * (len(dofs) + 3) + [False])
-    return out
+def modes_table(result: ModalResult) -> Table:
+    """One view's modes: number, undamped f, damped natural f, ζ, damped f_d, shape per DOF,
+    description (see :data:`MODES_NOTE`)."""
+    dofs = list(result.dofs)
+    rows = [[str(m.number), fmt(m.frequency_hz), fmt(m.damped_natural_frequency_hz),
+             fmt(m.damping_ratio, ".4f"), fmt(m.damped_frequency_hz),
+             *(_shape(m.shape[d]) for d in dofs), m.description]
+            for m in result.modes]
+    return Table(["#", "f [Hz]", "f_n damped [Hz]", "ζ", "f_d [Hz]", *dofs, "description"],
+                 rows, [True] * (len(dofs) + 5) + [False])
 
 
-#: Optional columns of the maneuver overview: (entry key, heading, format, scale).
-_OVERVIEW_EXTRA = (("peak_accel_m_s2", "peak a [m/s²]", ".4g", 1.0),
-                   ("touchdown", "touchdown", "", 1.0),
-                   ("touchdown_free_mean_accel_m_s2", "touchdown-free mean a [m/s²]", ".3g", 1.0),
-                   ("limiting_element", "limiting gap", "", 1.0))
+def _dof_columns(runs: Sequence[RunSummary]) -> list[tuple[str, str]]:
+    """(DOF, SI unit) of the runs, in the first run's order."""
+    found: dict[str, str] = {}
+    for r in runs:
+        for dof, unit in r.dof_units.items():
+            found.setdefault(dof, unit)
+    return list(found.items())
 
 
-def maneuver_tables(summary: Mapping[str, Any]) -> list[Table]:
-    """The maneuver measures: an overview (profile, mean, duration, minimum gaps and, where the
-    entries have them, peak acceleration and touchdown) and one table each for peak |q|,
-    dynamic peak and settling time, rows maneuvers, columns the seven DOFs."""
-    runs = summary.get("maneuvers") or []
+def maneuver_tables(runs: Sequence[RunSummary]) -> list[Table]:
+    """The maneuver measures: an overview (profile, mean, duration, peak acceleration, minimum
+    gaps, touchdown and the touchdown-free mean) and one table each for peak |q|, dynamic peak
+    and settling time, rows maneuvers, columns the DOFs. Empty without runs."""
     if not runs:
         return []
-    extra = [c for c in _OVERVIEW_EXTRA if any(c[0] in r for r in runs)]
     overview = Table(
-        ["maneuver", "direction", "profile", "mean a [m/s²]", "duration [s]",
-         "min cushion gap [mm]", "min magnet gap [mm]", *(c[1] for c in extra)],
-        [[str(r["name"]), str(r["direction"]), str(r["profile"]),
-          fmt(r.get("mean_accel_m_s2"), ".4g"), fmt(r.get("duration_s"), ".4g"),
-          fmt(r.get("min_cushion_gap_m"), ".4f", 1e3), fmt(r.get("min_magnet_gap_m"), ".3f", 1e3),
-          *(fmt(r.get(k), f or ".4g", sc) for k, _, f, sc in extra)]
-         for r in runs],
-        [False, False, False, True, True, True, True, *(bool(c[2]) for c in extra)],
+        ["maneuver", "direction", "profile", "mean a [m/s²]", "duration [s]", "peak a [m/s²]",
+         "min cushion gap [mm]", "min magnet gap [mm]", "touchdown",
+         "touchdown-free mean a [m/s²]", "limiting gap"],
+        [[r.name, r.direction, r.profile, fmt(r.mean_accel, ".4g"), fmt(r.duration, ".4g"),
+          fmt(r.peak_accel, ".4g"), fmt(r.min_cushion_gap, ".4f", 1e3),
+          fmt(r.min_magnet_gap, ".3f", 1e3), fmt(r.touchdown),
+          fmt(r.touchdown_free_mean_accel, ".3g"), fmt(r.limiting_element)] for r in runs],
+        [False, False, False, True, True, True, True, True, False, True, False],
         "maneuvers and touchdown margins (a negative gap is a touchdown the linear model "
         "does not stop)")
+    dofs = _dof_columns(runs)
+    words = {d: d.replace("_", " ") for d, _ in dofs}
     out = [overview]
     for measure, what in (("peak", "peak |q| (from the static equilibrium)"),
-                          ("dynamic_peak", "dynamic peak (q minus its quasi-static part)"),
-                          ("settling_time_s", "settling time: after it the dynamic part stays "
-                                              "within 5 % of its peak")):
-        settling = measure == "settling_time_s"
-        headers = ["maneuver"]
-        for k in DOF_KEYS:
-            label, _, unit = dof_heading(k)
-            headers.append(f"{label} [{'s' if settling else unit}]")
-        rows = []
-        for r in runs:
-            values = r.get(measure) or {}
-            cells = [str(r["name"])]
-            for k in DOF_KEYS:
-                if settling:
-                    value = values.get(k)
-                    cells.append("not settled" if value is None and k in values
-                                 else fmt(value, ".3g"))
-                else:
-                    cells.append(fmt(values.get(k), ".4g", dof_heading(k)[1]))
-            rows.append(cells)
-        out.append(Table(headers, rows, [False] + [True] * len(DOF_KEYS), what))
+                          ("dynamic_peak", "dynamic peak (q minus its quasi-static part)")):
+        headers = ["maneuver", *(f"{words[d]} [{shown(u)[1]}]" for d, u in dofs)]
+        rows = [[r.name, *(fmt(getattr(r, measure).get(d), ".4g", shown(u)[0])
+                           for d, u in dofs)] for r in runs]
+        out.append(Table(headers, rows, [False] + [True] * len(dofs), what))
+    band = runs[0].settling_fraction
+    rows = []
+    for r in runs:
+        cells = [r.name]
+        for d, _ in dofs:
+            if r.settling_cut_off.get(d):
+                cells.append("not settled")
+            else:
+                cells.append(fmt(r.settling_time.get(d), ".3g"))
+        rows.append(cells)
+    out.append(Table(["maneuver", *(f"{words[d]} [s]" for d, _ in dofs)], rows,
+                     [False] + [True] * len(dofs),
+                     f"settling time: after it the dynamic part stays within {band:.0%} of its "
+                     "peak ('not settled': not by the end of the run; '–': undefined)"))
     return out
 
 
-def nonlinear_table(summary: Mapping[str, Any]) -> Table | None:
+def nonlinear_table(runs: Sequence[RunSummary]) -> Table | None:
     """Each maneuver's touchdown margin in the linear model against the nonlinear one (gap
-    force laws kept: ``maneuvers[i]["nonlinear_check"]``); None when the study has none."""
-    runs = [r for r in summary.get("maneuvers") or [] if r.get("nonlinear_check")]
-    if not runs:
+    force laws kept); None when no run has a nonlinear check."""
+    checked = [r for r in runs if r.nonlinear_check is not None]
+    if not checked:
         return None
     rows = []
-    for r in runs:
-        c = r["nonlinear_check"]
-        rows.append([str(r["name"]), fmt(r.get("min_cushion_gap_m"), ".4f", 1e3),
-                     fmt(c.get("min_cushion_gap_m"), ".4f", 1e3),
-                     fmt(c.get("touchdown")), fmt(c.get("touchdown_time_s"), ".3f"),
-                     str(c.get("touchdown_element") or "–")])
+    for r in checked:
+        c = r.nonlinear_check
+        assert c is not None
+        rows.append([r.name, fmt(r.min_cushion_gap, ".4f", 1e3),
+                     fmt(c.min_cushion_gap, ".4f", 1e3), fmt(c.touchdown),
+                     fmt(c.touchdown_time, ".3f"), fmt(c.touchdown_element)])
     return Table(["maneuver", "linear: min cushion gap [mm]", "nonlinear: min cushion gap [mm]",
                   "nonlinear: touchdown", "at [s]", "element"], rows,
                  [False, True, True, False, True, False],
                  "linear against nonlinear cushion law (the plenum cushion softens as its gap "
-                 "closes, so the linear model is optimistic; the nonlinear run stops at a 1 um "
+                 "closes, so the linear model is optimistic; the nonlinear run stops at a 1 µm "
                  "gap)")
 
 
-def verification_tables(summary: Mapping[str, Any]) -> list[Table]:
-    """The paper's Table 2 check per view (``summary["verification"]["views"]``, each as
-    :meth:`podsim.verify.compare.Verification.to_dict`): per mode our frequency, MuJoCo's and
-    the symbolic model's, their relative errors and MACs; then the targets. Empty when the
-    study has no verification."""
-    views = (summary.get("verification") or {}).get("views") or {}
-    out = []
-    for view, data in views.items():
-        rows = [[str(m["mode"]), fmt(m["f_ours_hz"], ".6g"), fmt(m["f_mujoco_hz"], ".6g"),
-                 fmt(m["f_symbolic_hz"], ".6g"), fmt(m["rel_error_mujoco"], ".2e"),
-                 fmt(m["rel_error_symbolic"], ".2e"), fmt(m["mac_mujoco"], ".6f"),
-                 fmt(m["mac_symbolic"], ".6f"), str(m["description"])]
-                for m in data["modes"]]
+def verification_tables(verification: Mapping[str, Verification] | None) -> list[Table]:
+    """The paper's Table 2 check per view: per mode our frequency, MuJoCo's and the symbolic
+    model's, their relative errors and MACs; then the targets. Empty without a
+    verification."""
+    out: list[Table] = []
+    for view, v in (verification or {}).items():
+        rows = [[str(m.number), fmt(m.f_ours, ".6g"), fmt(m.f_mujoco, ".6g"),
+                 fmt(m.f_symbolic, ".6g"), fmt(m.err_mujoco, ".2e"), fmt(m.err_symbolic, ".2e"),
+                 fmt(m.mac_mujoco, ".6f"), fmt(m.mac_symbolic, ".6f"), m.description]
+                for m in v.rows]
         out.append(Table(["#", "f ours [Hz]", "f MuJoCo [Hz]", "f symbolic [Hz]",
                           "MuJoCo / ours − 1", "symbolic / ours − 1", "MAC MuJoCo",
                           "MAC symbolic", "mode"], rows, [True] * 8 + [False],
                          f"{view}: our matrices against MuJoCo and the Kane-method model"))
-        checks = [[str(c["name"]), fmt(c["value"], ".3g"), fmt(c["limit"], "g"),
-                   "pass" if c["passed"] else "FAIL"] for c in data["checks"]]
+        checks = [[c.name, fmt(c.value, ".3g"), fmt(c.limit, "g"),
+                   "pass" if c.passed else "FAIL"] for c in v.checks]
         out.append(Table(["target", "measured", "limit", "result"], checks,
-                         [False, True, True, False], f"{view}: issue 5's targets"))
+                         [False, True, True, False], f"{view}: verification targets"))
     return out
 
 
-def settings_table(summary: Mapping[str, Any]) -> Table | None:
-    """``summary["maneuver_settings"]`` (model, mean, duration, end time, jerk limit, solver),
-    units read off the keys; None when absent."""
-    settings = summary.get("maneuver_settings")
-    if not settings:
-        return None
+def settings_table(settings: StudySettings, runs: Sequence[RunSummary] = ()) -> Table:
+    """The study's settings, each with its unit, and the model and solver of the runs."""
     rows = []
-    for k, value in _flat(settings):
-        label, unit = split_unit(k)
-        rows.append([label, fmt(value, ".6g"), unit])
+    for name, value, unit, _ in fields_of(settings):
+        rows.append([name.replace("_", " "), fmt(value, ".6g"),
+                     shown(unit)[1] if isinstance(unit, str) else ""])
+    for label, values in (("model", {r.model for r in runs}),
+                          ("time solver", {r.solver for r in runs})):
+        if values:
+            rows.append([label, ", ".join(sorted(values)), ""])
     return Table(["setting", "value", "unit"], rows, [False, True, False],
                  "settings of every maneuver run")
 
 
-def claims_table(summary: Mapping[str, Any]) -> Table | None:
-    """The paper's claims as judged by the study: ``summary["claims"]``, a list of
-    {``claim``, ``holds`` (True/False/None), ``evidence``}; None when absent."""
-    claims = summary.get("claims")
+def claims_table(claims: Sequence[Claim]) -> Table | None:
+    """The paper's claims as judged by the study; None without claims."""
     if not claims:
         return None
-    rows = [[str(c.get("claim", "")), verdict(c.get("holds")), str(c.get("evidence", ""))]
-            for c in claims]
+    rows = [[c.claim, verdict(c.holds), c.evidence] for c in claims]
     return Table(["claim", "verdict", "evidence"], rows, [False, False, False])
 
 
-def verdict(holds: Any) -> str:
+def verdict(holds: bool | None) -> str:
     """'holds', 'does not hold' or 'not judged' for True, False, None."""
     if holds is None:
         return "not judged"
     return "holds" if holds else "does not hold"
 
 
-def warnings(summary: Mapping[str, Any]) -> list[str]:
-    """Every warning of the study, in order and without repeats."""
-    found: list[str] = list(summary.get("warnings", []))
-    found += list(summary.get("maneuver_warnings", []))
-    for key in ("sizing", "equilibrium"):
-        found += list(summary.get(key, {}).get("warnings", []))
-    for data in summary.get("modal_analysis", {}).values():
-        found += list(data.get("warnings", []))
-    return list(dict.fromkeys(found))
+def provenance(summary: StudySummary) -> list[tuple[str, str]]:
+    """(label, value) pairs saying what made the report."""
+    rows = [("podsim version", summary.podsim_version), ("design", summary.design.name),
+            ("design sha256", summary.design.sha256)]
+    if summary.design.source is not None:
+        rows.append(("design source", summary.design.source))
+    if summary.modes:
+        rows.append(("models", ", ".join(summary.modes)))
+    solvers = sorted({r.solver for r in summary.maneuvers if r.solver})
+    if solvers:
+        rows.append(("time solver", ", ".join(solvers)))
+    return rows
