@@ -1,152 +1,429 @@
 """The main job: every analysis podsim has, on one design, written to one folder.
 
-Everything is computed before anything is written, so a bad design leaves no partial output:
-the sizing, the static equilibrium, the 3-DOF and 7-DOF modes, the maneuvers (accelerating and
-braking x cruise, constant, linear and S-curve at 0.5 g mean over 10 s, on the 7-DOF model,
-simulated to 15 s), the paper's claims 4-6 checked on them, the Table 2 check of both views
-against MuJoCo and a Kane's-method model (issue 5; skipped, and said so, without the ``verify``
-extra), the figures and the reports.
+:func:`run_study` computes everything before it writes anything, so a bad design leaves no
+partial output: the sizing, the static equilibrium, the 3-DOF and 7-DOF modes, the maneuvers
+(by default accelerating and braking x cruise, constant, linear and S-curve at 0.5 g mean over
+10 s, on the 7-DOF model, simulated to 15 s), each rerun on the nonlinear 7-DOF model, the
+paper's claims 4-6 checked on them, the Table 2 check of both views against MuJoCo and a
+Kane's-method model (skipped, and said so, without the ``verify`` extra), the figures and the
+reports. :class:`StudySettings` chooses the maneuvers, what to skip, how many processes to use
+and how much of the time histories ``results.nc`` keeps.
+
+The folder holds ``design.toml`` (the explicit design), ``summary.json``
+(:meth:`StudySummary.to_dict`), ``report.md``, ``report.html``, ``results.nc`` and
+``figures/*.png``.
 """
 
 from __future__ import annotations
 
+import math
+import os
+from collections.abc import Callable, Iterable
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from rich.console import Console
+from podsim.analysis.maneuvers import DEFAULT, STANDARD
+from podsim.core.errors import ArgumentError, Problem
+from podsim.core.progress import Progress, ProgressCallback, report
+from podsim.core.results import Result, note, quantity
 
-from podsim.analysis.maneuvers import DEFAULT
-from podsim.core.files import check_folder, write_folder
-from podsim.core.jsonsafe import dumps as dumps_json
-from podsim.core.provenance import podsim_version
+if TYPE_CHECKING:
+    import xarray as xr
 
-#: The study's maneuvers (MODEL.md §9 and issue 4): each direction x these profiles.
-PROFILES = ("cruise", "constant", "linear", "scurve")
+    from podsim.analysis.claims import Claim
+    from podsim.analysis.maneuvers import Profile
+    from podsim.analysis.measures import RunMeasures
+    from podsim.analysis.modal import ModalResult
+    from podsim.analysis.simulation import RunSummary
+    from podsim.design.schema import Design
+    from podsim.equilibrium import Equilibrium
+    from podsim.models.nonlinear import NonlinearModel
+    from podsim.report.tables import StiffnessRow
+    from podsim.sizing import SizingReport
+    from podsim.verify.compare import Verification
+
+#: The directions a study can run.
 DIRECTIONS = ("accelerating", "braking")
-MEAN_ACCEL = DEFAULT.mean_accel  # [m/s^2] MODEL.md §9
-DURATION = DEFAULT.duration  # [s]
-T_END = DEFAULT.t_end  # [s]
+#: The parts of a study that :attr:`StudySettings.skip` may leave out.
+SKIPPABLE = ("nonlinear", "verification", "figures")
+#: What ``results.nc`` may hold (:attr:`StudySettings.keep`).
+KEEP = ("summary", "signals", "full")
+#: The views the study analyses; the maneuvers run on the last.
+VIEWS = ("3dof", "7dof")
+#: The steps, in the order they finish (the nonlinear reruns and the verification run beside
+#: the claims and figures when ``jobs`` > 1, and after them otherwise).
+_STEPS = ("load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
+          "claims", "figures", "nonlinear check", "verification (MuJoCo, sympy)", "reports",
+          "write results")
 
 
-def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
+def _finite(value: Any) -> bool:
+    return (isinstance(value, int | float) and not isinstance(value, bool)
+            and math.isfinite(value))
+
+
+def _names(value: Any) -> tuple[str, ...] | None:
+    """A tuple of names from a sequence of strings; None for anything else (a bare string)."""
+    if isinstance(value, str) or not isinstance(value, Iterable):
+        return None
+    items = tuple(value)
+    return items if all(isinstance(v, str) for v in items) else None
+
+
+@dataclass(frozen=True)
+class StudySettings(Result):
+    """What a study runs. Every maneuver is each of ``directions`` x each of ``profiles`` on the
+    7-DOF model, from rest at the equilibrium.
+
+    Raises
+    ------
+    ArgumentError
+        Naming each bad field, its value and the rule.
+    """
+
+    mean_accel: float = field(default=DEFAULT.mean_accel,
+                              metadata=quantity("m/s^2", "mean acceleration of every maneuver "
+                                                "(>= 0; braking is its own direction)"))
+    duration: float = field(default=DEFAULT.duration, metadata=quantity("s", "maneuver length T"))
+    t_end: float = field(default=DEFAULT.t_end,
+                         metadata=quantity("s", "simulated time of every run"))
+    jerk: float = field(default=DEFAULT.jerk,
+                        metadata=quantity("m/s^3", "jerk limit of the S-curve"))
+    profiles: tuple[str, ...] = field(default=("cruise", "constant", "linear", "scurve"),
+                                      metadata=note("profiles to run: cruise, constant, linear, "
+                                                    "scurve"))
+    directions: tuple[str, ...] = field(default=DIRECTIONS,
+                                        metadata=note("'accelerating' and/or 'braking'"))
+    skip: frozenset[str] = field(default=frozenset(),
+                                 metadata=note("parts left out: any of 'nonlinear' (the "
+                                               "nonlinear rerun of each maneuver), "
+                                               "'verification' (MuJoCo and sympy), 'figures'"))
+    jobs: int = field(default=1,
+                      metadata=note("worker processes for the independent parts (the nonlinear "
+                                    "reruns and the verification); 1 runs everything in this "
+                                    "process"))
+    keep: str = field(default="summary",
+                      metadata=note("what results.nc holds: 'summary', 'signals' or 'full'"))
+
+    def __post_init__(self) -> None:
+        problems = []
+        for name, positive in (("mean_accel", False), ("duration", True), ("t_end", True),
+                               ("jerk", True)):
+            value = getattr(self, name)
+            if not _finite(value) or value < 0 or (positive and value == 0):
+                rule = "must be a finite number " + ("> 0" if positive else ">= 0")
+                problems.append(Problem(name, value, rule))
+            else:
+                object.__setattr__(self, name, float(value))
+        for name, allowed in (("profiles", tuple(STANDARD)), ("directions", DIRECTIONS)):
+            raw = getattr(self, name)
+            items = _names(raw)
+            if items is None or not items:
+                problems.append(Problem(name, raw, "must be a non-empty sequence of names "
+                                        f"from {', '.join(allowed)}"))
+            elif any(v not in allowed for v in items) or len(set(items)) != len(items):
+                problems.append(Problem(name, raw, "must name each of "
+                                        f"{', '.join(allowed)} at most once"))
+            else:
+                object.__setattr__(self, name, items)
+        items = _names(self.skip)
+        if items is None or any(v not in SKIPPABLE for v in items):
+            problems.append(Problem("skip", self.skip, "must be a set of names from "
+                                    f"{', '.join(SKIPPABLE)}"))
+        else:
+            object.__setattr__(self, "skip", frozenset(items))
+        if isinstance(self.jobs, bool) or not isinstance(self.jobs, int) or self.jobs < 1:
+            problems.append(Problem("jobs", self.jobs, "must be a whole number >= 1"))
+        if self.keep not in KEEP:
+            problems.append(Problem("keep", self.keep, f"must be one of {', '.join(KEEP)}"))
+        if not problems and "scurve" in self.profiles:
+            need = 4.0 * self.mean_accel / self.duration
+            if self.jerk < need:
+                problems.append(Problem("jerk", self.jerk, "is too low for the S-curve: it "
+                                        f"must be at least 4 mean_accel / duration = {need:g} "
+                                        "m/s^3"))
+        if problems:
+            raise ArgumentError(problems)
+
+
+@dataclass(frozen=True)
+class DesignInfo(Result):
+    """Which design a study ran."""
+
+    name: str = field(metadata=note("the design's name"))
+    sha256: str = field(metadata=note("SHA-256 of the explicit design's canonical form"))
+    source: str | None = field(metadata=note("the preset name or file given; None for an object"))
+
+
+@dataclass(frozen=True)
+class StudySummary(Result):
+    """Everything a study found (``summary.json`` is its :meth:`to_dict`)."""
+
+    design: DesignInfo = field(metadata=note("the design"))
+    podsim_version: str = field(metadata=note("the podsim that ran the study"))
+    settings: StudySettings = field(metadata=note("what the study ran"))
+    sizing: SizingReport = field(metadata=note("the preliminary sizing numbers"))
+    equilibrium: Equilibrium = field(metadata=note("the static trim"))
+    stiffness: list[StiffnessRow] = field(
+        metadata=note("stiffness and damping per element kind of the 7-DOF view"))
+    modes: dict[str, ModalResult] = field(metadata=note("the modes of each view"))
+    maneuvers: list[RunSummary] = field(
+        metadata=note("every maneuver run, with its nonlinear rerun"))
+    claims: list[Claim] = field(metadata=note("the paper's claims 4-6 as the runs judge them"))
+    warnings: list[str] = field(metadata=note("every warning of the study, once, in order"))
+    verification: dict[str, Verification] | None = field(
+        metadata=note("the Table 2 check per view; None when it was not run"))
+    verification_skipped: str | None = field(metadata=note("why the verification was not run"))
+
+
+def run_study(design: Any, out_dir: Path, settings: StudySettings = StudySettings(),
+              progress: ProgressCallback | None = None) -> StudySummary:
+    """Run every analysis on ``design`` and write the results to ``out_dir``.
+
+    Parameters
+    ----------
+    design : str, path, Intent or Design
+        Anything :func:`podsim.api.explicit` accepts; an intent is sized.
+    out_dir : Path
+        The folder to write (created; other files in it are kept).
+    settings : StudySettings
+        What to run.
+    progress : callable, optional
+        Called with a :class:`~podsim.core.progress.Progress` at each step.
+
+    Returns
+    -------
+    StudySummary
+        What ``summary.json`` holds.
+
+    Raises
+    ------
+    ArgumentError
+        When ``settings`` is not a StudySettings.
+    DesignError
+        For a design that is invalid or cannot levitate, or an ``out_dir`` that is not a
+        folder or cannot be written (nothing is written then).
+    SolverError
+        When the equilibrium or a time solution fails.
+    """
     from podsim.analysis import maneuvers
     from podsim.analysis.claims import check
-    from podsim.analysis.export import combine, to_netcdf
     from podsim.analysis.modal import modes
     from podsim.analysis.simulation import run, warnings
     from podsim.api import explicit as load_explicit
+    from podsim.core.files import check_folder, write_folder
+    from podsim.core.jsonsafe import dumps as dumps_json
+    from podsim.core.provenance import podsim_version
     from podsim.design import design_hash, dumps
     from podsim.equilibrium import solve
-    from podsim.models.nonlinear import build_nonlinear
     from podsim.models.views import build
-    from podsim.report.figures import study_figures
     from podsim.report.html import render_html
     from podsim.report.markdown import render_markdown
     from podsim.report.tables import stiffness_rows
-    from podsim.sizing import report
+    from podsim.sizing import report as sizing_report
 
-    check_folder(out_dir)
-    con = console or Console(quiet=True)
-    runs_wanted = [(d, k) for d in DIRECTIONS for k in PROFILES]
-    steps = ["load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
-             "nonlinear check", "claims", "verification (MuJoCo, sympy)", "figures",
-             "write results"]
-    with con.status("") as status:
+    if not isinstance(settings, StudySettings):
+        raise ArgumentError(Problem("settings", type(settings).__name__,
+                                    "must be a podsim.study.StudySettings"))
+    check_folder(out_dir, "out_dir")
 
-        def step(i: int, extra: str = "") -> None:
-            status.update(f"[{i + 1}/{len(steps)}] {steps[i]}{extra}")
+    def step(name: str, detail: str = "") -> None:
+        report(progress, Progress(name, _STEPS.index(name) + 1, len(_STEPS), detail))
 
-        step(0)
-        explicit, intent = load_explicit(design)
-        step(1)
-        rep = report(explicit, intent)
-        sizing = rep.to_dict()
-        step(2)
-        equilibrium = solve(explicit)
-        eq = equilibrium.to_dict()
-        step(3)
-        models = {view: build(equilibrium, view) for view in ("3dof", "7dof")}
-        modal = {view: modes(lm).to_dict() for view, lm in models.items()}
-        runs: dict[str, Any] = {}
-        entries = []
-        profiles = []
-        for n, (direction, kind) in enumerate(runs_wanted, start=1):
-            profile = maneuvers.standard(kind, MEAN_ACCEL, DURATION, direction == "braking")
-            step(4, f": {profile.name} ({n}/{len(runs_wanted)})")
-            ds, entry = run(models["7dof"], profile, t_end=T_END)
-            runs[profile.name] = ds
-            profiles.append(profile)
-            entries.append(entry)
-        nonlinear = build_nonlinear(equilibrium, "7dof")
-        for n, (profile, entry) in enumerate(zip(profiles, entries, strict=True), start=1):
-            step(5, f": {entry['name']} ({n}/{len(entries)})")
-            entry["nonlinear_check"] = _nonlinear_check(nonlinear, profile, entry)
-        step(6)
+    step("load and size")
+    explicit, intent = load_explicit(design)
+    step("sizing report")
+    sizing = sizing_report(explicit, intent)
+    step("static equilibrium")
+    equilibrium = solve(explicit)
+    step("modes")
+    models = {view: build(equilibrium, view) for view in VIEWS}
+    modal = {view: modes(lm) for view, lm in models.items()}
+    profiles = [maneuvers.standard(kind, settings.mean_accel, settings.duration,
+                                   direction == "braking", settings.jerk)
+                for direction in settings.directions for kind in settings.profiles]
+    runs: dict[str, xr.Dataset] = {}
+    entries = []
+    for n, profile in enumerate(profiles, start=1):
+        step("maneuvers", f"{profile.name} ({n}/{len(profiles)})")
+        runs[profile.name], found = run(models[VIEWS[-1]], profile, t_end=settings.t_end)
+        entries.append(found)
+    with _Parts(explicit, equilibrium, settings.jobs) as parts:
+        checks = ([] if "nonlinear" in settings.skip else
+                  [parts.submit(_nonlinear_check, p, settings.t_end) for p in profiles])
+        views = [] if "verification" in settings.skip else [
+            parts.submit(_verification, view) for view in VIEWS]
+        step("claims")
         claims = check(runs)
-        step(7)
-        verification = _verification(equilibrium)
-        summary = {
-            "podsim_version": podsim_version(),
-            "design": {"name": explicit.name, "sha256": design_hash(explicit),
-                       "source": design},
-            "sizing": sizing,
-            "equilibrium": eq,
-            "stiffness": stiffness_rows(models["7dof"]),
-            "modes": {view: data["modes"] for view, data in modal.items()},
-            "modal_analysis": modal,
-            "maneuvers": entries,
-            "maneuver_settings": {"model": "7dof", "mean_accel_m_s2": MEAN_ACCEL,
-                                  "duration_s": DURATION, "t_end_s": T_END,
-                                  "jerk_limit_m_s3": maneuvers.DEFAULT_JERK,
-                                  "solver": "exact"},
-            "claims": claims,
-            "maneuver_warnings": warnings(entries),
-            "verification": verification,
-        }
-        step(8)
-        figures = study_figures(explicit, equilibrium, modal, runs)
-        step(9)
-        results = combine(runs)
-        files: dict[str, Any] = {
-            "design.toml": dumps(explicit),
-            "summary.json": dumps_json(summary),
-            "report.md": render_markdown(summary, rep.rows, figures),
-            "report.html": render_html(summary, figures, sizing_rows=rep.rows),
-            "results.nc": lambda path: to_netcdf(results, path),
-            **{f"figures/{name}.png": data for name, data in figures.items()},
-        }
-        write_folder(out_dir, files)
-    shown = [*sorted(n for n in files if not n.startswith("figures/")),
-             f"figures/ ({len(figures)} PNG)"]
-    con.print(f"study of '{explicit.name}' written to {out_dir}/ ({', '.join(shown)})",
-              highlight=False)
+        figures: dict[str, bytes] = {}
+        if "figures" not in settings.skip:
+            from podsim.report.figures import study_figures
+
+            step("figures")
+            figures = study_figures(explicit, equilibrium, modal, runs)
+        nonlinear = parts.collect(checks, lambda n: step(
+            "nonlinear check", f"{profiles[n].name} ({n + 1}/{len(profiles)})"))
+        verified = parts.collect(views, lambda n: step("verification (MuJoCo, sympy)",
+                                                       VIEWS[n]))
+    if nonlinear:
+        entries = [_with_check(e, c) for e, c in zip(entries, nonlinear, strict=True)]
+    verification, skipped = _verification_result(verified)
+    every = [*sizing.warnings, *equilibrium.warnings,
+             *(w for m in modal.values() for w in m.warnings), *warnings(entries)]
+    summary = StudySummary(
+        design=DesignInfo(explicit.name, design_hash(explicit),
+                          str(design) if isinstance(design, str | os.PathLike) else None),
+        podsim_version=podsim_version(), settings=settings, sizing=sizing,
+        equilibrium=equilibrium, stiffness=stiffness_rows(models[VIEWS[-1]]), modes=modal,
+        maneuvers=entries, claims=claims, warnings=list(dict.fromkeys(every)),
+        verification=verification, verification_skipped=skipped)
+    step("reports")
+    files: dict[str, Any] = {
+        "design.toml": dumps(explicit),
+        "summary.json": dumps_json(summary.to_dict()),
+        "report.md": render_markdown(summary, figures),
+        "report.html": render_html(summary, figures),
+        "results.nc": lambda path: _write_results(runs, path, settings.keep),
+        **{f"figures/{name}.png": data for name, data in figures.items()},
+    }
+    step("write results", f"{len(files)} files to {out_dir}")
+    write_folder(out_dir, files, "out_dir")
     return summary
 
 
-def _verification(equilibrium: Any) -> dict[str, Any]:
-    """The paper's Table 2 check (issue 5) for the 3-DOF and 7-DOF views, or why it was not
-    run (MuJoCo or sympy missing: the ``verify`` extra)."""
+def _write_results(runs: dict[str, xr.Dataset], path: Path, keep: str) -> None:
+    """Write the runs to ``results.nc``.
+
+    The one call site of the results writer. MERGE: replace the body with
+    ``write_results(runs, path, keep=keep)`` from :mod:`podsim.analysis.export` once that
+    exists; until then every signal of every run is written and ``keep`` is not used yet.
+    """
+    from podsim.analysis.export import combine, to_netcdf
+
+    del keep  # see the docstring
+    to_netcdf(combine(runs), path)
+
+
+def _with_check(entry: RunSummary, found: RunMeasures) -> RunSummary:
+    from dataclasses import replace
+
+    return replace(entry, nonlinear_check=found)
+
+
+def _verification_result(found: list[Verification | str]
+                         ) -> tuple[dict[str, Verification] | None, str | None]:
+    if not found:
+        return None, "skipped by the study's settings"
+    reasons = [r for r in found if isinstance(r, str)]
+    if reasons:
+        return None, reasons[0]
+    return {view: v for view, v in zip(VIEWS, found, strict=True)
+            if not isinstance(v, str)}, None
+
+
+# ------------------------------------------------------------- the independent parts
+
+
+@dataclass
+class _Context:
+    """What the independent parts need, built once per process from the explicit design."""
+
+    design: Design
+    equilibrium: Equilibrium | None = None
+    nonlinear: NonlinearModel | None = field(default=None, repr=False)
+
+    def trim(self) -> Equilibrium:
+        if self.equilibrium is None:
+            from podsim.equilibrium import solve
+
+            self.equilibrium = solve(self.design)
+        return self.equilibrium
+
+    def nonlinear_model(self) -> NonlinearModel:
+        if self.nonlinear is None:
+            from podsim.models.nonlinear import build_nonlinear
+
+            self.nonlinear = build_nonlinear(self.trim(), VIEWS[-1])
+        return self.nonlinear
+
+
+#: The context of a worker process (set by :func:`_start_worker`).
+_WORKER: _Context | None = None
+
+
+def _start_worker(design: Design) -> None:
+    global _WORKER
+    _WORKER = _Context(design)
+
+
+def _nonlinear_check(context: _Context, profile: Profile, t_end: float) -> RunMeasures:
+    """The maneuver on the nonlinear 7-DOF model (gap force laws kept, speed-dependent EDS;
+    :mod:`podsim.models.nonlinear`): does it touch down, and what margin is left."""
+    from podsim.analysis.measures import measures
+    from podsim.analysis.timeresponse import simulate
+
+    return measures(simulate(context.nonlinear_model(), profile, t_end=t_end))
+
+
+def _verification(context: _Context, view: str) -> Verification | str:
+    """The paper's Table 2 check of ``view``, or why it cannot run (MuJoCo or sympy missing:
+    the ``verify`` extra)."""
     from podsim.core.errors import MissingDependency
 
     try:
         from podsim.verify.compare import verify
 
-        return {"views": {view: verify(equilibrium, view).to_dict()
-                          for view in ("3dof", "7dof")}}
+        return verify(context.trim(), view)
     except MissingDependency as exc:
-        return {"skipped": str(exc)}
+        return str(exc)
 
 
-def _nonlinear_check(model: Any, profile: Any, entry: dict[str, Any]) -> dict[str, Any]:
-    """The same maneuver on the nonlinear 7-DOF model (gap force laws kept, speed-dependent
-    EDS; :mod:`podsim.models.nonlinear`): does it touch down, and what margin is left."""
-    from podsim.analysis.simulation import run
+def _in_worker(func: Callable[..., Any], *args: Any) -> Any:
+    assert _WORKER is not None, "worker process without a context"
+    return func(_WORKER, *args)
 
-    if entry["profile"] == "cruise":
-        return {"touchdown": False, "min_cushion_gap_m": entry["min_cushion_gap_m"],
-                "min_magnet_gap_m": entry["min_magnet_gap_m"], "touchdown_time_s": None,
-                "touchdown_element": None, "note": "cruise: at rest in both models"}
-    _, found = run(model, profile, t_end=T_END)
-    keys = ("touchdown", "touchdown_time_s", "touchdown_element", "min_cushion_gap_m",
-            "min_magnet_gap_m", "peak")
-    return {k: found[k] for k in keys}
+
+class _Parts:
+    """Runs the independent parts in this process (``jobs`` 1) or in ``jobs`` worker
+    processes; either way the results come back in the order they were submitted and are
+    the same, since every process computes them from the same explicit design."""
+
+    def __init__(self, design: Design, equilibrium: Equilibrium, jobs: int) -> None:
+        self.local = _Context(design, equilibrium)
+        self.jobs = jobs
+        self.pool: ProcessPoolExecutor | None = None
+
+    def __enter__(self) -> _Parts:
+        if self.jobs > 1:
+            import multiprocessing
+
+            # "spawn": a fresh interpreter per worker, safe whatever threads this one runs.
+            self.pool = ProcessPoolExecutor(self.jobs, multiprocessing.get_context("spawn"),
+                                            initializer=_start_worker,
+                                            initargs=(self.local.design,))
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+
+    def submit(self, func: Callable[..., Any], *args: Any) -> Future[Any] | tuple[Any, ...]:
+        """Start ``func(context, *args)`` in a worker, or hold it to run in this process."""
+        if self.pool is not None:
+            return self.pool.submit(_in_worker, func, *args)
+        return (func, *args)
+
+    def collect(self, tasks: list[Future[Any] | tuple[Any, ...]],
+                done: Callable[[int], None]) -> list[Any]:
+        """The results of ``tasks`` in order; ``done(i)`` as task ``i`` is collected."""
+        out = []
+        for i, task in enumerate(tasks):
+            if isinstance(task, Future):
+                out.append(task.result())
+            else:
+                func, *args = task
+                out.append(func(self.local, *args))
+            done(i)
+        return out

@@ -39,16 +39,18 @@ def test_equilibrium_json_balances() -> None:
     res = podsim("equilibrium", "--json")
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
-    total = sum(e["force_N"] for e in data["elements"])
-    assert abs(total - data["weight_N"]) <= 1e-9 * data["weight_N"]
-    kinds = {e["kind"] for e in data["elements"]}
+    elements = data["cushions"] + data["magnets"]
+    total = sum(e["force"] for e in elements)
+    assert abs(total - data["weight"]) <= 1e-9 * data["weight"]
+    kinds = {e["kind"] for e in elements}
     assert kinds == {"cushion", "magnet"}
-    for key in ("mass_kg", "inertia_kg_m2", "heave_m", "pitch_rad", "roll_rad"):
+    for key in ("mass", "inertia", "heave", "pitch", "roll"):
         assert key in data
-    assert set(data["inertia_kg_m2"]) == {"xx", "yy", "zz"}
-    for e in data["elements"]:
-        assert set(e) >= {"name", "kind", "x_m", "y_m", "gap_m", "force_N",
-                          "stiffness_N_per_m", "damping_N_s_per_m"}
+    assert set(data["inertia"]) == {"xx", "yy", "zz"}
+    assert data["units"]["inertia"] == "kg m^2" and data["units"]["heave"] == "m"
+    for e in elements:
+        assert set(e) >= {"name", "kind", "x", "y", "gap", "force", "stiffness", "damping"}
+        assert e["units"]["gap"] == "m" and e["units"]["damping"] == "N s/m"
 
 
 def test_size_json_reports_the_budget() -> None:
@@ -85,8 +87,8 @@ def test_off_design_speed() -> None:
     slow = json.loads(podsim("equilibrium", "--json", "--speed", "100 km/h").stdout)
     fast = json.loads(podsim("equilibrium", "--json").stdout)
     # Below cruise the arrays lift less (Post: v^2/(v^2 + v_t^2)), the cushions more.
-    assert slow["eds_force_N"] < fast["eds_force_N"]
-    assert slow["speed_m_s"] == pytest.approx(100 / 3.6)
+    assert slow["eds_force"] < fast["eds_force"]
+    assert slow["speed"] == pytest.approx(100 / 3.6)
     res = podsim("equilibrium", "--speed", "3 kg")
     assert res.returncode == 2
     assert "--speed" in res.stderr
@@ -120,12 +122,13 @@ def test_modes_json_has_the_issue_keys(view: str) -> None:
     res = podsim("modes", "--model", view, "--json")
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
-    assert data["model"] == view
+    assert data["view"] == view
     assert len(data["modes"]) == len(data["dofs"])
     freqs = [m["frequency_hz"] for m in data["modes"]]
     assert freqs == sorted(freqs)
     for m in data["modes"]:
-        assert set(m) >= {"frequency_hz", "damping_ratio", "rigid", "shape", "node_x_m", "sense"}
+        assert set(m) >= {"frequency_hz", "damped_natural_frequency_hz", "damped_frequency_hz",
+                          "damping_ratio", "rigid", "shape", "node_x_m", "sense"}
         assert set(m["shape"]) == set(data["dofs"])
         assert max(m["shape"].values(), key=abs) == 1.0
     if view == "7dof":

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from clirun import podsim
 
-DOF_KEYS = {"body_surge_m", "body_heave_m", "body_pitch_rad", "front_surge_m", "front_heave_m",
-            "rear_surge_m", "rear_heave_m"}
+DOF_KEYS = {"body_surge", "body_heave", "body_pitch", "front_surge", "front_heave",
+            "rear_surge", "rear_heave"}
 
 
 def test_simulate_json_has_the_measures() -> None:
@@ -21,11 +21,12 @@ def test_simulate_json_has_the_measures() -> None:
     data = json.loads(res.stdout)
     e = data["maneuver"]
     assert e["name"] == "braking-linear" and e["direction"] == "braking"
-    assert e["mean_accel_m_s2"] == pytest.approx(-4.903325)
-    assert e["t_end_s"] == pytest.approx(15.0)
-    for key in ("peak", "dynamic_peak", "settling_time_s"):
+    assert e["mean_accel"] == pytest.approx(-4.903325)
+    assert e["t_end"] == pytest.approx(15.0)
+    for key in ("peak", "dynamic_peak", "settling_time"):
         assert set(e[key]) == DOF_KEYS
-    assert e["min_cushion_gap_m"] < 0  # the default design touches down here; see the warning
+    assert e["units"]["peak"]["body_pitch"] == "rad" and e["units"]["t_end"] == "s"
+    assert e["min_cushion_gap"] < 0  # the default design touches down here; see the warning
     assert any("closes" in w for w in data["warnings"])
     assert data["design"]["name"] == "industrial-pod" and len(data["design"]["sha256"]) == 64
     assert data["settings"]["solver"] == "exact"
@@ -65,9 +66,9 @@ def test_simulate_a_csv_profile(tmp_path: Path) -> None:
     res = podsim("simulate", "--profile", str(f), "--json")
     assert res.returncode == 0, res.stderr
     e = json.loads(res.stdout)["maneuver"]
-    assert e["profile"] == "table" and e["duration_s"] == 4.0
-    assert e["mean_accel_m_s2"] == pytest.approx(0.15 * 9.80665)
-    assert e["t_end_s"] == pytest.approx(6.0)
+    assert e["profile"] == "table" and e["duration"] == 4.0
+    assert e["mean_accel"] == pytest.approx(0.15 * 9.80665)
+    assert e["t_end"] == pytest.approx(6.0)
 
 
 @pytest.mark.parametrize(("args", "field"), [

@@ -1,13 +1,16 @@
-"""``podsim study`` end to end on the default design, and its HTML report in headless Chromium.
+"""The study end to end on the default design, through the library call the command line makes
+(:func:`podsim.study.run_study`), and its HTML report in headless Chromium.
 
-One real subprocess run (as ``make study`` does) writes the folder; the tests read it. The
-screenshot goes to ``$PODSIM_ARTIFACTS`` when set, else to pytest's temporary folder, and its
-path is printed.
+One full study writes the folder; the tests read it and the summary object it returns. Two
+small studies (two maneuvers, no figures) show that the worker processes give the same
+results as one process. The screenshot goes to ``$PODSIM_ARTIFACTS`` when set, else to
+pytest's temporary folder, and its path is printed.
 """
 
 from __future__ import annotations
 
 import base64
+import dataclasses
 import io
 import json
 import os
@@ -16,26 +19,41 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from clirun import podsim
 
-DOF_KEYS = {"body_surge_m", "body_heave_m", "body_pitch_rad", "front_surge_m", "front_heave_m",
-            "rear_surge_m", "rear_heave_m"}
+from podsim.core.errors import ArgumentError, DesignError
+from podsim.core.progress import Progress
+from podsim.study import StudySettings, StudySummary, run_study
+
+DOFS = {"body_surge", "body_heave", "body_pitch", "front_surge", "front_heave", "rear_surge",
+        "rear_heave"}
 FIGURES = {"layout", "modes", "maneuver-accelerating", "maneuver-braking",
            "magnets-accelerating", "magnets-braking", "gaps", "profiles"}
 
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory: pytest.TempPathFactory) -> Path:
+def events() -> list[Progress]:
+    return []
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory: pytest.TempPathFactory, events: list[Progress]
+           ) -> tuple[Path, StudySummary]:
     out = tmp_path_factory.mktemp("study") / "results"
-    res = podsim("study", "--out", str(out))
-    assert res.returncode == 0, res.stderr
-    assert "written to" in res.stdout
-    return out
+    return out, run_study("industrial-pod", out, progress=events.append)
+
+
+@pytest.fixture(scope="module")
+def study(result: tuple[Path, StudySummary]) -> Path:
+    return result[0]
 
 
 @pytest.fixture(scope="module")
 def summary(study: Path) -> dict[str, Any]:
-    data: dict[str, Any] = json.loads((study / "summary.json").read_text())
+    def strict(name: str) -> None:
+        raise AssertionError(f"summary.json holds {name}, which is not JSON")
+
+    data: dict[str, Any] = json.loads((study / "summary.json").read_text(),
+                                      parse_constant=strict)
     return data
 
 
@@ -47,26 +65,46 @@ def test_study_writes_every_file(study: Path) -> None:
     assert not [p for p in study.parent.iterdir() if p.name.startswith(".podsim-")]
 
 
-def test_summary_has_the_keys_issue_4_asks_for(summary: dict[str, Any]) -> None:
+def test_progress_goes_through_the_callback_in_order(events: list[Progress]) -> None:
+    assert events and all(isinstance(e, Progress) for e in events)
+    steps = [e.index for e in events]
+    assert steps == sorted(steps) and steps[0] == 1 and steps[-1] == events[-1].total
+    assert [e.detail for e in events if e.step == "maneuvers"][-1] == "braking-scurve (8/8)"
+    assert sum(e.step == "nonlinear check" for e in events) == 8
+
+
+def test_summary_json_is_the_returned_summary(result: tuple[Path, StudySummary],
+                                              summary: dict[str, Any]) -> None:
+    assert result[1].to_dict() == summary
+
+
+def test_summary_has_the_measures_with_their_units(summary: dict[str, Any]) -> None:
     assert summary["podsim_version"]
-    assert summary["design"]["name"] == "industrial-pod"
+    assert summary["design"] == {"name": "industrial-pod", "sha256": summary["design"]["sha256"],
+                                 "source": "industrial-pod"}
     assert len(summary["design"]["sha256"]) == 64
-    assert {"heave_m", "pitch_rad", "elements"} <= set(summary["equilibrium"])
-    assert summary["equilibrium"]["residual"]["force_over_weight"] < 1e-9
-    assert [m["number"] for m in summary["modes"]["3dof"]] == [1, 2, 3]
-    assert summary["modes"]["3dof"][0]["description"] == "pure roll"
-    assert len(summary["modes"]["7dof"]) == 7
+    eq = summary["equilibrium"]
+    assert {"heave", "pitch", "cushions", "magnets"} <= set(eq)
+    assert eq["units"]["heave"] == "m" and eq["units"]["pitch"] == "rad"
+    assert eq["residual_over_weight"] < 1e-9
+    assert [m["number"] for m in summary["modes"]["3dof"]["modes"]] == [1, 2, 3]
+    assert summary["modes"]["3dof"]["modes"][0]["description"] == "pure roll"
+    assert len(summary["modes"]["7dof"]["modes"]) == 7
     runs = {(m["direction"], m["profile"]) for m in summary["maneuvers"]}
     assert runs == {(d, p) for d in ("accelerating", "braking")
                     for p in ("cruise", "constant", "linear", "scurve")}
     for m in summary["maneuvers"]:
-        assert abs(m["mean_accel_m_s2"]) == pytest.approx(
+        assert abs(m["mean_accel"]) == pytest.approx(
             0.0 if m["profile"] == "cruise" else 4.903325)
-        assert m["duration_s"] == 10.0
-        for key in ("peak", "dynamic_peak", "settling_time_s"):
-            assert set(m[key]) == DOF_KEYS
-        assert isinstance(m["min_cushion_gap_m"], float)
-        assert isinstance(m["min_magnet_gap_m"], float)
+        assert m["duration"] == 10.0 and m["units"]["duration"] == "s"
+        for key in ("peak", "dynamic_peak", "settling_time", "settling_cut_off"):
+            assert set(m[key]) == DOFS
+        assert m["units"]["peak"]["body_pitch"] == "rad"
+        assert m["units"]["peak"]["body_heave"] == "m"
+        assert isinstance(m["min_cushion_gap"], float)
+        assert isinstance(m["min_magnet_gap"], float)
+    assert summary["settings"]["profiles"] == ["cruise", "constant", "linear", "scurve"]
+    assert summary["settings"]["units"]["mean_accel"] == "m/s^2"
 
 
 def test_summary_reflects_claims_4_to_6(summary: dict[str, Any]) -> None:
@@ -74,9 +112,9 @@ def test_summary_reflects_claims_4_to_6(summary: dict[str, Any]) -> None:
     for d in ("accelerating", "braking"):
         assert all(v == 0.0 for v in by[(d, "cruise")]["peak"].values())  # claim 4
         const, lin = by[(d, "constant")], by[(d, "linear")]
-        for key in DOF_KEYS:  # claim 5a
+        for key in DOFS:  # claim 5a
             assert const["dynamic_peak"][key] < lin["dynamic_peak"][key]
-        assert by[(d, "constant")]["peak_time_s"]["front_heave"] < 1.0  # claim 6
+        assert by[(d, "constant")]["peak_time"]["front_heave"] < 1.0  # claim 6
     verdicts = {c["claim"].split(":")[0]: c["holds"] for c in summary["claims"]}
     assert verdicts == {"4": True, "5a (accelerating)": True, "5b (accelerating)": False,
                         "6 (accelerating)": True, "5a (braking)": True,
@@ -86,15 +124,15 @@ def test_summary_reflects_claims_4_to_6(summary: dict[str, Any]) -> None:
 def test_summary_has_the_nonlinear_check(summary: dict[str, Any], study: Path) -> None:
     by = {m["name"]: m["nonlinear_check"] for m in summary["maneuvers"]}
     assert by["braking-constant"]["touchdown"] is True
-    assert by["braking-constant"]["touchdown_time_s"] < 1.0
+    assert by["braking-constant"]["touchdown_time"] < 1.0
     assert by["accelerating-cruise"]["touchdown"] is False
     assert "linear against nonlinear cushion law" in (study / "report.md").read_text()
 
 
 def test_summary_has_the_verification_table(summary: dict[str, Any]) -> None:
     pytest.importorskip("mujoco", reason="the verify extra is not installed")
-    views = summary["verification"]["views"]
-    assert set(views) == {"3dof", "7dof"}
+    views = summary["verification"]
+    assert set(views) == {"3dof", "7dof"} and summary["verification_skipped"] is None
     for data in views.values():
         assert data["passed"] is True
         assert data["time_response"]["reference"].startswith("podsim simulate")
@@ -110,15 +148,18 @@ def test_results_netcdf_holds_every_run(study: Path, summary: dict[str, Any]) ->
         run = ds.sel(maneuver="braking-linear")
         peak = float(abs(run["displacement"].sel(dof="body_heave")).max())
         entry = next(m for m in summary["maneuvers"] if m["name"] == "braking-linear")
-        assert peak == pytest.approx(entry["peak"]["body_heave_m"], rel=1e-12)
+        assert peak == pytest.approx(entry["peak"]["body_heave"], rel=1e-12)
 
 
-def test_markdown_report_links_every_figure(study: Path) -> None:
+def test_markdown_report_links_every_figure_and_holds_no_html(study: Path) -> None:
     text = (study / "report.md").read_text()
     for name in FIGURES:
         assert f"figures/{name}.png" in text
     assert "## Modes: 7dof" in text and "## Maneuvers" in text
     assert "braking-linear" in text
+    assert not re.search(r"(?<!\\)&(#\d+|#x[0-9a-fA-F]+|[A-Za-z]\w*);", text)  # no entities
+    assert not re.search(r"(?<!\\)<", text)  # no tags
+    assert "(\\> 0.1)" in text  # the warnings' "> 0.1", escaped for Markdown
 
 
 def test_html_report_in_headless_chromium(study: Path) -> None:
@@ -145,3 +186,52 @@ def test_html_report_in_headless_chromium(study: Path) -> None:
     shot = browser.screenshot(study / "report.html", artifacts / "study-report.png")
     assert shot.stat().st_size > 10_000
     print(f"study report screenshot: {shot}")
+
+
+SMALL = StudySettings(profiles=("cruise", "constant"), directions=("braking",),
+                      skip=frozenset({"figures"}))
+
+
+def test_worker_processes_give_the_same_results(tmp_path: Path) -> None:
+    """The nonlinear reruns and the verification in 2 worker processes (each rebuilds the
+    equilibrium from the explicit design) give the same summary, to the bit, as one process."""
+    one = run_study("industrial-pod", tmp_path / "one", SMALL)
+    two = run_study("industrial-pod", tmp_path / "two",
+                    dataclasses.replace(SMALL, jobs=2))
+    # Only the setting itself differs.
+    assert dataclasses.replace(two, settings=SMALL).to_dict() == one.to_dict()
+    for name in ("report.md", "results.nc"):
+        assert (tmp_path / "one" / name).read_bytes() != b""
+    assert ((tmp_path / "one" / "results.nc").read_bytes()
+            == (tmp_path / "two" / "results.nc").read_bytes())
+    assert [m.nonlinear_check is not None for m in one.maneuvers] == [True, True]
+    assert not (tmp_path / "one" / "figures").exists()
+
+
+def test_skipped_parts_are_said_so(tmp_path: Path) -> None:
+    found = run_study("industrial-pod", tmp_path / "out", dataclasses.replace(
+        SMALL, profiles=("constant",), skip=frozenset({"figures", "nonlinear", "verification"})))
+    assert found.verification is None
+    assert found.verification_skipped == "skipped by the study's settings"
+    assert all(m.nonlinear_check is None for m in found.maneuvers)
+    assert "Not run: skipped by the study's settings" in (tmp_path / "out" / "report.md"
+                                                           ).read_text()
+
+
+def test_bad_input_writes_nothing(tmp_path: Path) -> None:
+    from podsim.design import dumps, load
+
+    broken = tmp_path / "broken.toml"
+    broken.write_text(dumps(load("industrial-pod")).replace("nominal_gap = 0.001\n",
+                                                             'nominal_gap = "3 kg"\n', 1))
+    with pytest.raises(DesignError, match="nominal_gap"):
+        run_study(broken, tmp_path / "never")
+    assert not (tmp_path / "never").exists()
+    afile = tmp_path / "afile"
+    afile.write_text("keep me", encoding="utf-8")
+    with pytest.raises(DesignError, match="not a folder"):
+        run_study("industrial-pod", afile, SMALL)
+    assert afile.read_text(encoding="utf-8") == "keep me"
+    with pytest.raises(ArgumentError, match="settings"):
+        run_study("industrial-pod", tmp_path / "never", {"jobs": 2})  # type: ignore[arg-type]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile", "broken.toml"]
