@@ -37,6 +37,7 @@ if TYPE_CHECKING:
     from podsim.analysis.measures import RunMeasures
     from podsim.analysis.modal import ModalResult
     from podsim.analysis.simulation import RunSummary
+    from podsim.api import DesignLike
     from podsim.design.schema import Design
     from podsim.equilibrium import Equilibrium
     from podsim.models.nonlinear import NonlinearModel
@@ -178,7 +179,7 @@ class StudySummary(Result):
     verification_skipped: str | None = field(metadata=note("why the verification was not run"))
 
 
-def run_study(design: Any, out_dir: Path, settings: StudySettings = StudySettings(),
+def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = StudySettings(),
               progress: ProgressCallback | None = None) -> StudySummary:
     """Run every analysis on ``design`` and write the results to ``out_dir``.
 

@@ -12,7 +12,6 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from podsim.analysis.simulation import warnings as run_warnings
 from podsim.report import tables
 from podsim.report.tables import fmt, shown
 
@@ -82,6 +81,8 @@ def print_modes(result: ModalResult) -> None:
 def print_run(run: RunSummary) -> None:
     """One maneuver run: per DOF its peak, dynamic peak, settling and peak time; the minimum
     gaps; the warnings of :func:`podsim.analysis.simulation.warnings`."""
+    from podsim.analysis.simulation import warnings as run_warnings
+
     kind = "nonlinear " if run.nonlinear else ""
     table = Table(title=Text(f"{run.name} on the {kind}{run.model} model of '{run.design}': "
                              f"mean {run.mean_accel:.4g} m/s^2 over {run.duration:.4g} s, "
