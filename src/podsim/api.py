@@ -30,9 +30,9 @@ if TYPE_CHECKING:
 
     from podsim.analysis.maneuvers import Profile
     from podsim.analysis.modal import ModalResult
-    from podsim.sizing import SizingReport
     from podsim.models.linear import LinearModel
     from podsim.models.nonlinear import NonlinearModel
+    from podsim.sizing import SizingReport
     from podsim.verify.compare import Verification
 
 #: What a *design* argument may be.

@@ -202,17 +202,16 @@ def summary(ds: xarray.Dataset) -> xarray.Dataset:
     """
     import xarray as xr
 
-    from podsim.analysis.measures import key, measures
+    from podsim.analysis.measures import measures
     from podsim.models.nonlinear import TOUCHDOWN_GAP
 
     found = measures(ds)
     t = ds["time"].values
-    keys = [key(str(d), str(u)) for d, u in zip(ds["dof"].values, ds["dof_unit"].values,
-                                               strict=True)]
+    keys = [str(d) for d in ds["dof"].values]
 
     def per_dof(name: str) -> np.ndarray:
-        return np.array([np.nan if found[name][k] is None else found[name][k] for k in keys],
-                        dtype=float)
+        values = getattr(found, name)
+        return np.array([np.nan if values[k] is None else values[k] for k in keys], dtype=float)
 
     q_abs = np.abs(ds["displacement"].values)
     gap = ds["gap"].values
@@ -232,9 +231,9 @@ def summary(ds: xarray.Dataset) -> xarray.Dataset:
             "dynamic_peak": ("dof", per_dof("dynamic_peak"),
                              {"long_name": f"largest |dynamic part|, in {dof_units}; "
                               "NaN: undefined"}),
-            "settling_time": ("dof", per_dof("settling_time_s"),
+            "settling_time": ("dof", per_dof("settling_time"),
                               {"units": "s", "long_name": "time after which the dynamic part "
-                               f"stays within {found['settling_fraction']:g} of its peak; "
+                               f"stays within {found.settling_fraction:g} of its peak; "
                                "NaN: not settled"}),
             "peak_velocity": ("dof", _peak(ds["velocity"].values),
                               {"long_name": f"largest |velocity|, in {dof_units} per s"}),
@@ -248,11 +247,11 @@ def summary(ds: xarray.Dataset) -> xarray.Dataset:
                              {"units": "s", "long_name": "time of the smallest gap"}),
             "peak_force": ("element", _peak(ds["force"].values),
                            {"units": "N", "long_name": "largest |force change from static|"}),
-            "min_cushion_gap": ((), _nan(found["min_cushion_gap_m"]),
+            "min_cushion_gap": ((), _nan(found.min_cushion_gap),
                                 {"units": "m", "long_name": "smallest gap of any cushion"}),
-            "min_magnet_gap": ((), _nan(found["min_magnet_gap_m"]),
+            "min_magnet_gap": ((), _nan(found.min_magnet_gap),
                                {"units": "m", "long_name": "smallest gap of any magnet array"}),
-            "touchdown": ((), bool(found["touchdown"]),
+            "touchdown": ((), bool(found.touchdown),
                           {"long_name": "a gap closes (reaches zero, or the touchdown gap in a "
                            "nonlinear run)"}),
         },

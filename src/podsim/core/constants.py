@@ -20,7 +20,8 @@ GAMMA_AIR: float = 1.4
 SUTHERLAND_MU_REF: float = 1.716e-5
 SUTHERLAND_T_REF: float = 273.15
 SUTHERLAND_S: float = 110.4
-#: Hyperloop Alpha's air budget for the bearings [kg/s] and their supply pressure [Pa]
-#: (Musk 2013, passenger-plus-vehicle capsule).
+#: Hyperloop Alpha's air budget for the cushions [kg/s] and its bearings' supply pressure [Pa]
+#: (Musk 2013, passenger-plus-vehicle capsule): the yardsticks the sizing report and the
+#: equilibrium compare the air flow and the supply pressure with.
 ALPHA_AIR_BUDGET: float = 0.2
 ALPHA_SUPPLY_PRESSURE: float = 11.2e3
