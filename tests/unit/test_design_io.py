@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import stat
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -9,8 +11,19 @@ from typing import Any
 import pytest
 
 from podsim.api import validate
-from podsim.core.errors import DesignError
-from podsim.design import Design, Intent, design_hash, dumps, from_dict, load, loads, save, to_dict
+from podsim.core.errors import ArgumentError, DesignError
+from podsim.design import (
+    Design,
+    Intent,
+    design_hash,
+    dumps,
+    from_dict,
+    load,
+    loads,
+    preset_names,
+    save,
+    to_dict,
+)
 from podsim.equilibrium import solve
 from podsim.sizing import size
 
@@ -186,14 +199,44 @@ def test_bad_toml_and_missing_file(tmp_path: Path) -> None:
 
 def test_failed_save_leaves_no_file(design: Design, tmp_path: Path) -> None:
     target = tmp_path / "missing-dir" / "pod.toml"
-    with pytest.raises(DesignError, match="cannot be written") as exc:
-        save(design, target)
-    assert "output" in _fields(exc)
+    with pytest.raises(ArgumentError, match="cannot be written") as exc:
+        save(design, target, "-o")
+    assert [p.field for p in exc.value.problems] == ["-o"]
     assert not target.exists()
     assert list(tmp_path.iterdir()) == []
-    with pytest.raises(DesignError, match="cannot be written"):
+    with pytest.raises(ArgumentError, match="is a folder"):
         save(design, tmp_path)  # a folder, not a file
     assert list(tmp_path.iterdir()) == []
+
+
+def test_saved_file_honours_the_umask(design: Design, tmp_path: Path) -> None:
+    """Regression: tempfile.mkstemp made every saved design private (0600)."""
+    old = os.umask(0o022)
+    try:
+        path = save(design, tmp_path / "pod.toml")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(path.stat().st_mode) == 0o644
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_every_preset_saves_and_loads_to_the_same_hash(name: str, tmp_path: Path) -> None:
+    obj = load(name)
+    again = load(save(obj, tmp_path / f"{name}.toml"))
+    assert design_hash(again) == design_hash(obj) and again == obj
+    assert validate(again) == again
+
+
+@pytest.mark.parametrize("text", [
+    "a = " + "[" * 5000 + "]" * 5000,
+    "a = " + "{b = " * 5000 + "1" + "}" * 5000,
+    "[" + ".".join(["t"] * 5000) + "]",
+    "kind = 'design'\nx = " + "[" * 40 + "]" * 40,
+], ids=["arrays", "inline-tables", "dotted-tables", "just-too-deep"])
+def test_deep_nesting_is_a_design_error_not_a_recursion_error(text: str) -> None:
+    with pytest.raises(DesignError, match="nested") as exc:
+        loads(text, "deep.toml")
+    assert len(str(exc.value)) < 400  # the path is shortened, not 5000 levels long
 
 
 def test_pad_named_like_a_pad_type_keeps_its_name(design: Design) -> None:

@@ -1,7 +1,10 @@
 """podsim's own exceptions.
 
-Every problem with user input is a :class:`DesignError` that names the field path, the value and
-the rule it breaks; the CLI turns it into a message and exit code 2.
+A problem with user input names the field path (or the argument), the value and the rule it
+breaks: :class:`DesignError` when it is a design's or intent's content, :class:`ArgumentError`
+when it is an argument of a function or a command (a time step, an output folder, a solver
+name, a profile file). The command line turns each kind into a message and an exit code
+(:mod:`podsim.cli.common`).
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ from typing import Any
 
 @dataclass(frozen=True)
 class Problem:
-    """One broken rule: where (dotted field path), what value, which rule."""
+    """One broken rule: where (dotted field path or argument name), what value, which rule."""
 
     field: str
     value: Any
@@ -30,7 +33,7 @@ class PodsimError(Exception):
 
 
 class DesignError(PodsimError, ValueError):
-    """A design or intent that breaks one or more rules."""
+    """A design or intent whose content breaks one or more rules."""
 
     def __init__(self, problems: list[Problem] | Problem, source: str | None = None) -> None:
         self.problems = [problems] if isinstance(problems, Problem) else list(problems)
@@ -38,8 +41,8 @@ class DesignError(PodsimError, ValueError):
         super().__init__(self._message())
 
     def _message(self) -> str:
-        head = f"invalid design{f' {self.source}' if self.source else ''}"
-        lines = [f"{head}: {len(self.problems)} problem(s)"]
+        where = f" ({self.source})" if self.source else ""
+        lines = [f"invalid design{where}: {len(self.problems)} problem(s)"]
         lines += [f"  - {p}" for p in self.problems]
         return "\n".join(lines)
 
@@ -59,4 +62,5 @@ class SolverError(PodsimError, RuntimeError):
 
 
 class MissingDependency(PodsimError, ImportError):
-    """An optional library a command needs is not installed; the message says how to get it."""
+    """An optional library or program a command needs is not installed; the message says how
+    to get it."""

@@ -34,10 +34,14 @@ def dumps(value: Any, indent: int = 2) -> str:
 
 
 def write_atomic(path: Path, value: Any, indent: int = 1) -> Path:
-    """Write JSON to a temporary file next to ``path``, then rename it into place."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(dumps(value, indent), encoding="utf-8")
-    tmp.replace(path)
-    return path
+    """Write ``value`` as JSON with :func:`podsim.core.files.write_file` (atomic; missing
+    folders above ``path`` are created).
+
+    Raises
+    ------
+    ArgumentError
+        When the file cannot be written.
+    """
+    from podsim.core.files import write_file
+
+    return write_file(path, dumps(value, indent), parents=True)

@@ -41,6 +41,7 @@ from typing import Any, Literal
 import numpy as np
 
 from podsim.cfd.openfoam.foam import foam_version, parse_log, run_utility
+from podsim.core.files import write_file
 from podsim.core.jsonsafe import plain
 
 Status = Literal["converged", "unconverged", "failed"]
@@ -428,7 +429,5 @@ def _cache_read(cache_dir: Path | None, key: str) -> CaseResult | None:
 def _cache_write(cache_dir: Path | None, res: CaseResult) -> None:
     if cache_dir is None:
         return
-    path = cache_dir / f"{res.key}.json"
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(res.to_dict(), indent=1))
-    tmp.replace(path)  # atomic: no half-written entries
+    # Atomic, with a unique temporary name: parallel jobs never see half-written entries.
+    write_file(cache_dir / f"{res.key}.json", json.dumps(res.to_dict(), indent=1))
