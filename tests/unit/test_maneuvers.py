@@ -11,7 +11,7 @@ import pytest
 from scipy.integrate import quad
 
 from podsim.analysis import maneuvers as mv
-from podsim.core.errors import DesignError
+from podsim.core.errors import ArgumentError
 
 G = 9.80665
 A = 0.5 * G
@@ -105,27 +105,36 @@ def test_table_profile_reads_units_and_jumps(tmp_path: Path) -> None:
     assert mv.table(f, braking=True).mean == pytest.approx(-p.mean)
 
 
+H = "t [s], a [m/s^2]\n"  # a header with units
+
+
 @pytest.mark.parametrize(("text", "field", "rule"), [
-    ("t, a\n0, 0\n2, 1\n1, 0\n", "line 4", "must not decrease"),
-    ("t, a\n0, 0\n1, x\n", "line 3", "numbers"),
-    ("t, a\n0, 0\n", "profile", "at least two rows"),
-    ("t [kg], a\n0, 0\n1, 1\n", "header", "not a time"),
-    ("t, a, b\n0, 0, 0\n1, 1, 1\n", "header", "two columns"),
-    ("t, a\n-1, 0\n1, 1\n", "line 2", ">= 0"),
-    ("t, a\n1, 0\n1, nan\n", "line 3", "finite"),
+    (H + "0, 0\n2, 1\n1, 0\n", "line 4", "must not decrease"),
+    (H + "0, 0\n1, x\n", "line 3", "numbers"),
+    (H + "0, 0\n", "profile", "at least two rows"),
+    ("t [kg], a [g]\n0, 0\n1, 1\n", "header", "not a time"),
+    ("t [s], a [m/s^2], b [m]\n0, 0, 0\n1, 1, 1\n", "header", "two columns"),
+    (H + "-1, 0\n1, 1\n", "line 2", ">= 0"),
+    (H + "1, 0\n1, nan\n", "line 3", "finite"),
+    # Regression: a file without a header lost its first row (read as the header, SI).
+    ("0, 0\n1, 1\n2, 0\n", "line 1", "must be a header naming each column's unit"),
+    ("t, a\n0, 0\n1, 1\n", "header", "unit in brackets, e.g. 'time [s]'"),
+    ("t [s], a\n0, 0\n1, 1\n", "header", "unit in brackets, e.g. 'accel [g]'"),
+    ("t [], a [g]\n0, 0\n1, 1\n", "header", "unit in brackets"),
+    ("", "profile", "is empty"),
 ])
 def test_bad_tables_name_the_line_and_rule(tmp_path: Path, text: str, field: str,
                                            rule: str) -> None:
     f = tmp_path / "bad.csv"
     f.write_text(text)
-    with pytest.raises(DesignError) as info:
+    with pytest.raises(ArgumentError) as info:
         mv.table(f)
     message = str(info.value)
     assert field in message and rule in message
 
 
 def test_missing_table_is_a_clear_error(tmp_path: Path) -> None:
-    with pytest.raises(DesignError, match="cannot be read"):
+    with pytest.raises(ArgumentError, match="cannot be read"):
         mv.table(tmp_path / "nope.csv")
 
 
@@ -138,6 +147,44 @@ def test_missing_table_is_a_clear_error(tmp_path: Path) -> None:
     (lambda: mv.standard("zigzag", A, T), "profile"),
 ])
 def test_bad_parameters_name_the_field(call: object, field: str) -> None:
-    with pytest.raises(DesignError) as info:
+    with pytest.raises(ArgumentError) as info:
         call()  # type: ignore[operator]
     assert info.value.problems[0].field == field
+
+
+def test_profile_by_name_uses_the_default_maneuver() -> None:
+    p = mv.profile("scurve")
+    assert p.mean == pytest.approx(mv.DEFAULT.mean_accel, rel=1e-12)
+    assert p.duration == mv.DEFAULT.duration
+    assert p.settings["jerk_limit_m_s3"] == mv.DEFAULT.jerk
+    q = mv.profile("linear", mean_accel=2.0, duration=4.0, braking=True)
+    assert (q.name, q.duration) == ("braking-linear", 4.0)
+    assert q.mean == pytest.approx(-2.0, rel=1e-12)
+
+
+@pytest.mark.parametrize(("kwargs", "fields"), [
+    ({"name": "zigzag"}, ["profile"]),
+    ({"name": "constant", "mean_accel": -4.9}, ["mean_accel"]),
+    ({"name": "scurve", "jerk": 0.5}, ["jerk"]),
+    ({"name": "p.csv", "mean_accel": 1.0, "jerk": 2.0}, ["mean_accel", "jerk"]),
+])
+def test_profile_rules_live_in_the_library(kwargs: dict[str, object],
+                                           fields: list[str]) -> None:
+    with pytest.raises(ArgumentError) as info:
+        mv.profile(**kwargs)  # type: ignore[arg-type]
+    assert [p.field for p in info.value.problems] == fields
+
+
+def test_profile_from_a_csv_file(tmp_path: Path) -> None:
+    f = tmp_path / "p.csv"
+    f.write_text("time [s], accel [g]\n0, 0\n1, 0.2\n2, 0\n")
+    p = mv.profile(str(f), braking=True)
+    assert p.kind == "table" and p.direction == "braking" and p.duration == 2.0
+
+
+def test_unused_settings_are_named() -> None:
+    assert mv.unused_settings(["scurve"], 10.0, jerk=3.0, t_end=15.0) == []
+    assert mv.unused_settings(["constant", "scurve"], 10.0, jerk=3.0) == []
+    found = mv.unused_settings(["constant", "linear"], 10.0, jerk=3.0, t_end=5.0)
+    assert [p.field for p in found] == ["jerk", "t_end"]
+    assert "ignored" in found[0].rule and "shorter than the maneuver (10 s)" in found[1].rule

@@ -12,7 +12,7 @@ from presets import equilibrium
 from podsim.analysis import maneuvers as mv
 from podsim.analysis.measures import measures
 from podsim.analysis.timeresponse import simulate
-from podsim.core.errors import DesignError
+from podsim.core.errors import ArgumentError
 from podsim.equilibrium import Equilibrium
 from podsim.models.nonlinear import TOUCHDOWN_GAP, NonlinearModel, build_nonlinear
 from podsim.models.views import build
@@ -149,7 +149,7 @@ def test_the_linear_model_is_optimistic_about_the_default_design() -> None:
 
 
 def test_exact_solver_refuses_a_nonlinear_model(eq: Equilibrium) -> None:
-    with pytest.raises(DesignError) as info:
+    with pytest.raises(ArgumentError) as info:
         simulate(build_nonlinear(eq, "7dof"), mv.cruise(1.0), solver="exact")
     assert info.value.problems[0].field == "solver"
 

@@ -227,8 +227,8 @@ def test_default_step_resolves_the_highest_mode(pod: dict[str, LinearModel]) -> 
                                                ({"dt": 1e-9}, "dt")])
 def test_bad_settings_name_the_field(pod: dict[str, LinearModel], kwargs: dict[str, object],
                                      field: str) -> None:
-    from podsim.core.errors import DesignError
+    from podsim.core.errors import ArgumentError
 
-    with pytest.raises(DesignError) as info:
+    with pytest.raises(ArgumentError) as info:
         simulate(pod["7dof"], mv.constant(A, 10.0), **kwargs)  # type: ignore[arg-type]
     assert info.value.problems[0].field == field

@@ -8,12 +8,16 @@ mean over [0, T], its peak, its largest jerk and its breakpoints - which the exa
 needs, because the matrix exponential with first-order hold is exact on straight pieces.
 
 Sign: a > 0 accelerates the pod forwards (+x); braking is the same profile with a < 0.
+
+Bad parameters (a negative mean, a jerk too low for the mean, an unreadable CSV file) raise
+:class:`~podsim.core.errors.ArgumentError` naming the parameter, the value and the rule.
 """
 
 from __future__ import annotations
 
 import csv
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -21,7 +25,8 @@ from typing import Any
 import numpy as np
 
 from podsim.core.constants import G0
-from podsim.core.errors import DesignError, Problem
+from podsim.core.errors import ArgumentError, Problem
+from podsim.core.units import parse_quantity
 
 KINDS = ("cruise", "constant", "linear", "scurve", "table")
 
@@ -172,14 +177,14 @@ def _profile(kind: str, times: list[float], before: list[float], after: list[flo
 
 def _check(field_name: str, value: float, rule: str, ok: bool) -> None:
     if not ok:
-        raise DesignError(Problem(field_name, value, rule))
+        raise ArgumentError(Problem(field_name, value, rule))
 
 
 def _check_common(mean: float, duration: float) -> None:
     _check("duration", duration, "must be a finite time > 0 s",
            math.isfinite(duration) and duration > 0.0)
-    _check("mean_accel", mean, "must be a finite acceleration >= 0 (use braking=True to brake)",
-           math.isfinite(mean) and mean >= 0.0)
+    _check("mean_accel", mean, "must be a finite acceleration >= 0 (braking is set apart, "
+           "by the braking flag)", math.isfinite(mean) and mean >= 0.0)
 
 
 def cruise(duration: float, braking: bool = False) -> Profile:
@@ -238,57 +243,104 @@ def scurve(mean: float, duration: float, jerk: float = DEFAULT_JERK,
                     plateau_accel_m_s2=a_p)
 
 
-def table(path: Path | str, braking: bool = False) -> Profile:
-    """A piecewise-linear profile from a CSV file with a header and two columns: time and
-    acceleration, units in brackets (``time [s], accel [m/s^2]``; ``[g]`` means standard gravity;
-    no brackets means SI). Repeat a time to make a jump. a = 0 before the first and after the
-    last row; the duration is the last time.
-    """
-    from podsim.core.units import parse_quantity
-
-    where = str(path)
+def _is_number(text: str) -> bool:
     try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
-    except OSError as exc:
-        raise DesignError(Problem("profile", where, f"cannot be read: {exc.strerror}")) from None
-    if len(rows) < 3:
-        raise DesignError(Problem("profile", where, "needs a header row and at least two rows"))
-    header, body = rows[0], rows[1:]
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+#: What a CSV profile's header looks like.
+HEADER_EXAMPLE = "time [s], accel [m/s^2]"
+
+
+def _scales(where: str, header: list[str]) -> list[float]:
+    """SI factors of the two columns from the header's bracketed units."""
+    if all(_is_number(c) for c in header):
+        raise ArgumentError(Problem(f"{where}: line 1", header, (
+            "must be a header naming each column's unit in brackets, e.g. "
+            f"'{HEADER_EXAMPLE}' (a file without one would lose its first row)")))
     if len(header) != 2:
-        raise DesignError(Problem(f"{where}: header", header, "must have two columns: time, accel"))
+        raise ArgumentError(Problem(f"{where}: header", header,
+                                    f"must have two columns: time, accel ('{HEADER_EXAMPLE}')"))
     scales = []
-    for col, kind in zip(header, ("time", "acceleration"), strict=True):
+    for col, kind, example in zip(header, ("time", "acceleration"), ("time [s]", "accel [g]"),
+                                  strict=True):
         unit = col.split("[", 1)[1].split("]", 1)[0].strip() if "[" in col else ""
+        if not unit:
+            raise ArgumentError(Problem(f"{where}: header", col, (
+                f"must give the column's unit in brackets, e.g. '{example}'")))
         try:
             if kind == "acceleration" and unit == "g":
                 scales.append(G0)
             else:
-                scales.append(parse_quantity(f"1 {unit}", kind) if unit else 1.0)
+                scales.append(parse_quantity(f"1 {unit}", kind))
         except ValueError as exc:
-            raise DesignError(Problem(f"{where}: header", col, str(exc))) from None
+            raise ArgumentError(Problem(f"{where}: header", col, str(exc))) from None
+    return scales
+
+
+def table(path: Path | str, braking: bool = False) -> Profile:
+    """A piecewise-linear profile from a CSV file with a header and two columns: time and
+    acceleration, each column's unit in brackets (``time [s], accel [m/s^2]``; ``[g]`` means
+    standard gravity). Repeat a time to make a jump. a = 0 before the first and after the
+    last row; the duration is the last time.
+
+    Parameters
+    ----------
+    path : str or path
+        The CSV file.
+    braking : bool
+        Negate the accelerations (the file gives a brake as positive values).
+
+    Returns
+    -------
+    Profile
+        Of kind ``"table"``, with the file as its ``source`` setting.
+
+    Raises
+    ------
+    ArgumentError
+        For a file that cannot be read, a header without units, and rows that are not two
+        finite numbers with non-decreasing times from 0 on; the line is named.
+    """
+    where = str(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = [r for r in csv.reader(fh) if r and any(c.strip() for c in r)]
+    except (OSError, UnicodeDecodeError) as exc:
+        why = exc.strerror if isinstance(exc, OSError) else "not UTF-8 text"
+        raise ArgumentError(Problem("profile", where, f"cannot be read: {why}")) from None
+    if not rows:
+        raise ArgumentError(Problem("profile", where, f"is empty; it needs a header "
+                                    f"('{HEADER_EXAMPLE}') and at least two rows"))
+    header, body = rows[0], rows[1:]
+    scales = _scales(where, [c.strip() for c in header])
+    if len(body) < 2:
+        raise ArgumentError(Problem("profile", where, "needs a header row and at least two rows"))
     t: list[float] = []
     a: list[float] = []
     for n, row in enumerate(body, start=2):
         if len(row) != 2:
-            raise DesignError(Problem(f"{where}: line {n}", row, "must have two values"))
+            raise ArgumentError(Problem(f"{where}: line {n}", row, "must have two values"))
         try:
             t_n, a_n = (float(v) * s for v, s in zip(row, scales, strict=True))
         except ValueError:
-            raise DesignError(Problem(f"{where}: line {n}", row,
+            raise ArgumentError(Problem(f"{where}: line {n}", row,
                                       "values must be numbers")) from None
         if not (math.isfinite(t_n) and math.isfinite(a_n)):
-            raise DesignError(Problem(f"{where}: line {n}", row, "values must be finite"))
+            raise ArgumentError(Problem(f"{where}: line {n}", row, "values must be finite"))
         if t and t_n < t[-1]:
-            raise DesignError(Problem(f"{where}: line {n}", row[0], "times must not decrease"))
+            raise ArgumentError(Problem(f"{where}: line {n}", row[0], "times must not decrease"))
         if len(t) >= 2 and t_n == t[-1] == t[-2]:
-            raise DesignError(Problem(f"{where}: line {n}", row[0], "a time appears 3 times"))
+            raise ArgumentError(Problem(f"{where}: line {n}", row[0], "a time appears 3 times"))
         t.append(t_n)
         a.append(a_n)
     if t[0] < 0.0:
-        raise DesignError(Problem(f"{where}: line 2", t[0], "times must be >= 0 s"))
+        raise ArgumentError(Problem(f"{where}: line 2", t[0], "times must be >= 0 s"))
     if t[-1] <= t[0]:
-        raise DesignError(Problem("profile", where, "the times must span a duration > 0"))
+        raise ArgumentError(Problem("profile", where, "the times must span a duration > 0"))
     # Collapse repeated times into one knot with a jump.
     times: list[float] = []
     before: list[float] = []
@@ -320,7 +372,83 @@ def standard(kind: str, mean: float, duration: float, braking: bool = False,
     try:
         builder = STANDARD[kind]
     except KeyError:
-        raise DesignError(Problem("profile", kind, f"must be one of {', '.join(STANDARD)} "
+        raise ArgumentError(Problem("profile", kind, f"must be one of {', '.join(STANDARD)} "
                                   "or a CSV file")) from None
     profile: Profile = builder(mean, duration, braking, jerk)
     return profile
+
+
+def profile(name: str, *, mean_accel: float | None = None, duration: float | None = None,
+            jerk: float | None = None, braking: bool = False) -> Profile:
+    """The profile a user asks for: a name of :data:`STANDARD` or the path of a CSV file
+    (:func:`table`), with :data:`DEFAULT` for what is not given.
+
+    Parameters
+    ----------
+    name : str
+        ``cruise``, ``constant``, ``linear``, ``scurve``, or a file ending in ``.csv``.
+    mean_accel : float, optional
+        Mean acceleration over [0, T] [m/s^2], >= 0; default ``DEFAULT.mean_accel``.
+    duration : float, optional
+        The maneuver's length T [s]; default ``DEFAULT.duration``.
+    jerk : float, optional
+        The S-curve's jerk limit [m/s^3]; default ``DEFAULT.jerk``.
+    braking : bool
+        Brake instead of accelerate.
+
+    Returns
+    -------
+    Profile
+
+    Raises
+    ------
+    ArgumentError
+        For an unknown name, a parameter out of range (naming ``mean_accel``, ``duration``,
+        ``jerk``), a CSV file given with ``mean_accel``, ``duration`` or ``jerk`` (the file
+        gives a(t) and its length), or a bad CSV file.
+    """
+    if name not in STANDARD:
+        if not name.lower().endswith(".csv"):
+            raise ArgumentError(Problem("profile", name, f"must be one of "
+                                        f"{', '.join(STANDARD)} or a .csv file"))
+        given = [(k, v) for k, v in (("mean_accel", mean_accel), ("duration", duration),
+                                     ("jerk", jerk)) if v is not None]
+        if given:
+            raise ArgumentError([Problem(k, v, "does not apply to a CSV profile (the file "
+                                         "gives a(t) and its duration)") for k, v in given])
+        return table(Path(name), braking=braking)
+    return standard(name, DEFAULT.mean_accel if mean_accel is None else mean_accel,
+                    DEFAULT.duration if duration is None else duration, braking,
+                    DEFAULT.jerk if jerk is None else jerk)
+
+
+def unused_settings(kinds: Iterable[str], duration: float, *, jerk: float | None = None,
+                    t_end: float | None = None) -> list[Problem]:
+    """Settings that the runs of profiles ``kinds`` will ignore or cut short, as warnings.
+
+    Parameters
+    ----------
+    kinds : iterable of str
+        The profiles' kinds (``Profile.kind``: ``scurve``, ``table``, ...).
+    duration : float
+        The maneuver's length T [s].
+    jerk : float, optional
+        A jerk limit that was asked for [m/s^3].
+    t_end : float, optional
+        A simulated time that was asked for [s].
+
+    Returns
+    -------
+    list of Problem
+        One per setting (``jerk``, ``t_end``) with what happens to it; empty when every
+        setting takes effect.
+    """
+    kinds = list(kinds)
+    out = []
+    if jerk is not None and "scurve" not in kinds:
+        out.append(Problem("jerk", jerk, f"is ignored: only the S-curve has a jerk limit, and "
+                           f"no scurve profile is run (profiles: {', '.join(kinds)})"))
+    if t_end is not None and t_end < duration:
+        out.append(Problem("t_end", t_end, f"is shorter than the maneuver ({duration:g} s): "
+                           "the run stops before the maneuver ends"))
+    return out

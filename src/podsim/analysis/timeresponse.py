@@ -32,7 +32,7 @@ import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
 from podsim.analysis.maneuvers import Profile
-from podsim.core.errors import DesignError, Problem, SolverError
+from podsim.core.errors import ArgumentError, Problem, SolverError
 from podsim.models.linear import LinearModel
 from podsim.models.nonlinear import NonlinearModel, NonlinearSystem
 
@@ -223,23 +223,23 @@ def simulate(model: LinearModel | NonlinearModel, profile: Profile, t_end: float
     t_end = 1.5 * profile.duration if t_end is None else float(t_end)
     dt = default_dt(lin) if dt is None else float(dt)
     if not (math.isfinite(t_end) and t_end > 0.0):
-        raise DesignError(Problem("t_end", t_end, "must be a finite time > 0 s"))
+        raise ArgumentError(Problem("t_end", t_end, "must be a finite time > 0 s"))
     if not (math.isfinite(dt) and 0.0 < dt <= t_end):
-        raise DesignError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
+        raise ArgumentError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
     if solver not in SOLVERS:
-        raise DesignError(Problem("solver", solver, f"must be one of {', '.join(SOLVERS)}"))
+        raise ArgumentError(Problem("solver", solver, f"must be one of {', '.join(SOLVERS)}"))
     if nonlinear and solver == "exact":
-        raise DesignError(Problem("solver", solver, "the exact solver needs a linear model; "
+        raise ArgumentError(Problem("solver", solver, "the exact solver needs a linear model; "
                                   "a nonlinear model runs with the lsoda or ode solver"))
     steps = round(t_end / dt)
     if steps > 2_000_000:
-        raise DesignError(Problem("dt", dt, f"gives {steps} steps to {t_end:g} s; "
+        raise ArgumentError(Problem("dt", dt, f"gives {steps} steps to {t_end:g} s; "
                                   "use at most 2,000,000"))
     times = np.linspace(0.0, steps * dt, steps + 1)
     n = lin.size
     x_init = np.zeros(2 * n) if x0 is None else np.asarray(x0, dtype=float)
     if x_init.shape != (2 * n,):
-        raise DesignError(Problem("x0", x_init.shape, f"must have 2 x {n} = {2 * n} entries"))
+        raise ArgumentError(Problem("x0", x_init.shape, f"must have 2 x {n} = {2 * n} entries"))
     system: Any = NonlinearSystem(model, profile) if isinstance(model, NonlinearModel) \
         else StateSpace.from_model(model)
     engine = SOLVERS[solver]

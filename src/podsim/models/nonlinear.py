@@ -44,7 +44,7 @@ import numpy as np
 
 from podsim.assembly.elements import CushionElement, MagnetElement
 from podsim.assembly.statics import array_static
-from podsim.core.errors import DesignError, Problem, SolverError
+from podsim.core.errors import ArgumentError, Problem, SolverError
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
@@ -253,7 +253,7 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         elif lin.elements[i].kind == "magnet":
             chains.append((i, m, float(parts.row(m.x, m.y) @ q_eq)))
         else:
-            raise DesignError(Problem("model", view, f"element {m.name} is of kind "
+            raise ArgumentError(Problem("model", view, f"element {m.name} is of kind "
                                       f"'{lin.elements[i].kind}', which has no force law here"))
     gap_index = sorted([i for idx in cushions.values() for i, _ in idx]
                        + [i for i, _, _ in arrays] + [i for i, _, _ in chains])

@@ -20,7 +20,7 @@ import numpy as np
 
 from podsim.assembly.massprops import point_inertia
 from podsim.core.constants import G0
-from podsim.core.errors import DesignError, Problem
+from podsim.core.errors import ArgumentError, DesignError, Problem
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
@@ -57,7 +57,7 @@ def build(source: Design | Equilibrium, view: str = "3dof", *,
     (see :func:`podsim.models.kinematics.geometric_stiffness`); MODEL.md §7 leaves it out.
     """
     if view not in VIEWS:
-        raise DesignError(Problem("model", view, f"must be one of {sorted(VIEWS)}"))
+        raise ArgumentError(Problem("model", view, f"must be one of {sorted(VIEWS)}"))
     eq = source if isinstance(source, Equilibrium) else solve_equilibrium(source)
     return VIEWS[view].builder(eq, geometric)
 
