@@ -25,6 +25,7 @@ import numpy as np
 from podsim.cfd.cases.axisym import ThinFilmCase
 from podsim.cfd.cases.plenum_case import PlenumCase
 from podsim.cfd.openfoam.runner import CaseResult, CaseSpec
+from podsim.core.errors import ArgumentError, DesignError, MissingDependency, Problem
 from podsim.core.jsonsafe import write_atomic
 from podsim.core.provenance import git_revision, podsim_version
 from podsim.forces.cushion_map import CushionMap
@@ -43,7 +44,12 @@ __all__ = [
     "PRESSURES",
     "MapReport",
     "build_map",
+    "case_spec",
+    "check_request",
+    "map_settings",
     "map_specs",
+    "plenum_pad",
+    "require_openfoam",
     "rom_model",
     "stiffness_check",
     "write_map",
@@ -333,3 +339,143 @@ def provenance(command: str, specs: Sequence[CaseSpec], results: Sequence[CaseRe
 def write_map(report: MapReport, path: Path) -> Path:
     """Write the report as JSON atomically (a temporary file renamed into place)."""
     return write_atomic(path, report.to_dict())
+
+
+#: Largest gap a case may have [m]: the thin-gap cases assume h << the cushion radius.
+MAX_GAP = 5e-3
+#: Largest supply pressure [Pa]: beyond the cushion range the solver settings were checked for.
+MAX_SUPPLY = 1e5
+#: Mesh levels (each +1 doubles the cells per direction) and fit degrees there are.
+LEVELS = (1, 2, 3, 4)
+DEGREES = (1, 2, 3, 4)
+
+
+def check_request(kind: str, pressures: Sequence[float], gaps: Sequence[float], *, level: int,
+                  jobs: int, p_ambient: float, guard: bool = False,
+                  degree: int | None = None) -> None:
+    """Every rule the cases of a map (or one case) must meet, checked before any is run.
+
+    Parameters
+    ----------
+    kind : {"plenum", "film"}
+    pressures, gaps : sequences of float
+        Supply pressures [Pa] and gaps [m]; each non-empty, distinct and positive.
+    level : int
+        Mesh level, one of :data:`LEVELS`.
+    jobs : int
+        Cases run at once, >= 1.
+    p_ambient : float
+        The tube pressure [Pa]; every supply pressure must exceed it.
+    guard : bool
+        The film's start-up guard (a film option).
+    degree : int, optional
+        The fit's degree, one of :data:`DEGREES`.
+
+    Raises
+    ------
+    ArgumentError
+        Naming ``kind``, ``pressures``, ``gaps``, ``level``, ``jobs``, ``guard`` or
+        ``degree``, with the value and the rule.
+    """
+    problems = []
+    if kind not in KINDS:
+        problems.append(Problem("kind", kind, f"must be one of {', '.join(KINDS)}"))
+    for name, values, upper, what in (("pressures", pressures, MAX_SUPPLY, "100 kPa"),
+                                      ("gaps", gaps, MAX_GAP, "5 mm")):
+        if not values:
+            problems.append(Problem(name, list(values), "must give at least one value"))
+        elif len(set(values)) != len(values):
+            problems.append(Problem(name, list(values), "values must be distinct"))
+        elif not all(math.isfinite(v) and v > 0.0 for v in values):
+            problems.append(Problem(name, list(values), "values must be positive"))
+        elif max(values) > upper:
+            problems.append(Problem(name, list(values), f"must be <= {what} (got "
+                                    f"{max(values):g} SI)"))
+    low = [p for p in pressures if p <= p_ambient]
+    if low:
+        problems.append(Problem("pressures", low[0],
+                                f"must exceed the tube pressure ({p_ambient:g} Pa)"))
+    if level not in LEVELS:
+        problems.append(Problem("level", level, "must be 1, 2, 3 or 4"))
+    if jobs < 1:
+        problems.append(Problem("jobs", jobs, "must be >= 1"))
+    if guard and kind != "film":
+        problems.append(Problem("guard", kind, "is a film option (the plenum has its guard)"))
+    if degree is not None and degree not in DEGREES:
+        problems.append(Problem("degree", degree, "must be 1 to 4"))
+    if problems:
+        raise ArgumentError(problems)
+
+
+def require_openfoam() -> None:
+    """Raise :class:`~podsim.core.errors.MissingDependency` unless OpenFOAM can run here."""
+    from podsim.cfd.openfoam.foam import have_openfoam
+
+    if not have_openfoam():
+        raise MissingDependency("OpenFOAM not found (blockMesh, rhoSimpleFoam and "
+                                "/usr/share/openfoam/etc/bashrc); install the Debian package "
+                                "'openfoam'")
+
+
+def plenum_pad(design: Any) -> tuple[Any, Any]:
+    """(the first plenum pad, the tube) of an explicit design, the geometry of its cases.
+
+    Raises
+    ------
+    DesignError
+        When the design has no plenum pad.
+    """
+    from podsim.design.schema import PlenumGeometry
+
+    pads = [p for p in design.pads.values() if isinstance(p, PlenumGeometry)]
+    if not pads:
+        raise DesignError(Problem("pads", sorted(design.pads), "has no plenum pad to build a "
+                                  "case from"))
+    return pads[0], design.tube
+
+
+def case_spec(kind: str, p_supply: float, gap: float, *, level: int, p_ambient: float,
+              geometry: Any = None, guard: bool = False, iterations: int = 0,
+              init_level: int = 0) -> CaseSpec:
+    """One case of :func:`map_specs`, with a solver iteration cap and a coarser start.
+
+    Parameters
+    ----------
+    kind, p_supply, gap, level, p_ambient, geometry, guard
+        As for :func:`map_specs` (one pressure and one gap).
+    iterations : int
+        Largest number of solver iterations; 0 keeps the case's default.
+    init_level : int
+        Plenum only: start from this coarser level's solution (1 to ``level`` - 1); 0: no.
+
+    Returns
+    -------
+    CaseSpec
+
+    Raises
+    ------
+    ArgumentError
+        Naming ``iterations`` or ``init_level``.
+    """
+    if iterations < 0:
+        raise ArgumentError(Problem("iterations", iterations, "must be >= 0 (0: default)"))
+    if init_level and (kind != "plenum" or not 1 <= init_level < level):
+        raise ArgumentError(Problem("init_level", init_level,
+                                    "plenum only, and from 1 to level - 1"))
+    spec = map_specs(kind, [p_supply], [gap], level=level, p_ambient=p_ambient,
+                     geometry=geometry, guard=guard)[0]
+    extra = {k: v for k, v in (("iterations", iterations), ("init_level", init_level)) if v}
+    return type(spec)(**{**spec.params(), **extra}) if extra else spec
+
+
+def map_settings(specs: Sequence[CaseSpec], *, timeout: float, degree: int) -> dict[str, Any]:
+    """The settings block of a map's provenance: limits, fit degree, convergence criteria and
+    where the solver settings are written."""
+    from dataclasses import asdict
+
+    from podsim.cfd.openfoam.runner import Criteria
+
+    return {"timeout_s": timeout, "degree": degree,
+            "criteria": asdict(specs[0].criteria(Criteria())),
+            "solver_settings": "cushion.md B2 "
+                               "(podsim.cfd.openfoam.foam.write_solution/_schemes)"}

@@ -20,7 +20,11 @@ Rows are sorted by lift; ratios are to the circle. Sources: cushion.md A1', A2, 
 from __future__ import annotations
 
 import dataclasses
+import datetime
 import math
+import platform
+import shlex
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
@@ -29,21 +33,27 @@ from typing import Any
 
 from scipy.optimize import brentq
 
-from podsim.core.errors import DesignError, Problem
+from podsim.core.errors import ArgumentError, DesignError, MissingDependency, Problem
+from podsim.core.jsonsafe import plain
+from podsim.core.provenance import git_revision, podsim_version
 from podsim.film.reynolds import FilmGrid, Orifice, ReynoldsResult, solve_fed, solve_film
 from podsim.film.shapes import SHAPES, make_shape, shape_names
 from podsim.forces.gas import Ambient
 from podsim.forces.plenum import PlenumCushion
 
 __all__ = [
+    "POINTS",
+    "REGENERATE",
     "StudyPoint",
     "design_point",
     "openfoam_validation",
     "plenum_lift",
     "richardson",
     "run_study",
+    "shape_study",
     "shipped_study",
     "validation_point",
+    "validity",
 ]
 
 
@@ -186,7 +196,7 @@ def run_study(point: StudyPoint, *, jobs: int = 1, shapes: list[str] | None = No
     if "circle" not in names:
         names.insert(0, "circle")
     if jobs < 1:
-        raise DesignError(Problem("jobs", jobs, "must be >= 1"))
+        raise ArgumentError(Problem("jobs", jobs, "must be >= 1"))
     start = time.perf_counter()
     if jobs == 1:
         rows = [_one(point, n) for n in names]
@@ -281,3 +291,139 @@ def openfoam_validation(*, square_meshes: tuple[tuple[int, int, int], ...] = SQU
                 grid[q] = est
             out["grid"][shape] = grid
     return out
+
+
+#: The operating points :func:`shape_study` can run.
+POINTS = ("design", "validation", "both")
+
+#: The command that regenerates the shipped ``data/shapes.json`` (run from the repo root).
+REGENERATE = (
+    "podsim cfd shapes --cells 300 --jobs 2 --openfoam --out src/podsim/cfd/data/shapes.json"
+)
+
+#: How the results were computed, for the provenance block.
+METHOD = (
+    "2-D steady compressible Reynolds equation, cell-centred finite volumes on a Cartesian "
+    "grid with cut-cell boundary distances (Gibou et al. 2002), scipy.sparse direct solves, "
+    "Newton for the choked exit, brentq for the orifice balance (podsim.film.reynolds); "
+    "plenum network per shape (podsim.cfd.studies.shapestudy.plenum_lift); OpenFOAM "
+    "rhoSimpleFoam checks (podsim.cfd.cases.axisym.ThinFilmCase, "
+    "podsim.cfd.cases.box3d.SquareFilmCase)")
+SETTINGS = {
+    "reynolds": "boundary 'cut' (theta >= 1e-3), Newton to a flux residual of 1e-11 of the "
+                "recess-edge G difference, brentq xtol 1e-9 p_s; design point with first-order "
+                "slip and the choked-exit closure, validation point no slip (closure "
+                "inactive: unchoked)",
+    "openfoam": "cushion.md B2 settings via podsim.cfd.openfoam.foam (rhoSimpleFoam laminar, "
+                "perfect gas, transonic yes, PBiCGStab/DILU, consistent SIMPLE, relaxation U/h "
+                "0.7); residualControl 1e-10, at most 4000 iterations; runner criteria: "
+                "residuals 1e-5, mass balance 1 %, lift settled within 0.1 % over the last "
+                "10 % (>= 20) iterations; square eighth with 2 non-orthogonal correctors, "
+                "radial grading 8, initial field from the Reynolds solution",
+}
+
+
+def shape_study(point: str = "both", *, cells: int = 300, pressure: float | None = None,
+                gap: float | None = None, jobs: int = 1, openfoam: bool = False,
+                cache_dir: Any = None, command: str = "") -> dict[str, Any]:
+    """The whole shape study with its provenance, JSON-safe (the layout of ``shapes.json``).
+
+    Parameters
+    ----------
+    point : {"design", "validation", "both"}
+        Which operating points to run (see the module docstring).
+    cells : int
+        Grid cells across the equal-area circle's diameter.
+    pressure, gap : float, optional
+        Design-point supply pressure [Pa] and gap [m]; default the sized preset's.
+    jobs : int
+        Shapes solved in parallel.
+    openfoam : bool
+        Also run :func:`openfoam_validation` (minutes).
+    cache_dir : path, optional
+        Cache folder of OpenFOAM case results.
+    command : str
+        The command line that asked for it, recorded in the provenance.
+
+    Returns
+    -------
+    dict
+        ``studies`` (one :func:`run_study` per point), ``openfoam`` when asked for, and
+        ``provenance`` (method, settings, versions, command, date).
+
+    Raises
+    ------
+    ArgumentError
+        For an unknown ``point`` or ``jobs`` < 1.
+    MissingDependency
+        When ``openfoam`` is asked for and OpenFOAM is not installed.
+    """
+    if point not in POINTS:
+        raise ArgumentError(Problem("point", point, f"must be {', '.join(POINTS[:-1])} or "
+                                    f"{POINTS[-1]}"))
+    if jobs < 1:
+        raise ArgumentError(Problem("jobs", jobs, "must be >= 1"))
+    if openfoam:
+        from podsim.cfd.openfoam.foam import have_openfoam
+
+        if not have_openfoam():
+            raise MissingDependency("OpenFOAM (blockMesh, rhoSimpleFoam) is not installed; "
+                                    "install the Debian package 'openfoam'")
+    points = []
+    if point in ("design", "both"):
+        points.append(design_point(cells, pressure, gap))
+    if point in ("validation", "both"):
+        points.append(validation_point(cells))
+    result: dict[str, Any] = {"studies": {pt.name: run_study(pt, jobs=jobs) for pt in points}}
+    if openfoam:
+        from podsim.cfd.openfoam.foam import foam_version
+
+        result["openfoam"] = openfoam_validation(jobs=jobs, cache_dir=cache_dir)
+        result["openfoam"]["version"] = foam_version()
+    result["provenance"] = {
+        "method": METHOD,
+        "grid": f"{cells} cells across the diameter of the equal-area circle",
+        "settings": SETTINGS,
+        "podsim_version": podsim_version(),
+        "git": git_revision(short=True, mark_dirty=True),
+        "argv": shlex.join(sys.argv),
+        "python": platform.python_version(),
+        "command": command,
+        "regenerate": REGENERATE,
+        "generated": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+    }
+    data: dict[str, Any] = plain(result)
+    return data
+
+
+#: The Reynolds film model's validity limits on the study's indicators: (row key, label,
+#: limit with slip, limit without). Kn <= 0.1 with first-order slip, 0.01 without (continuum
+#: flow); a thin viscous film needs a reduced Reynolds number <= 1 and low exit and entrance
+#: Mach numbers.
+LIMITS = (("knudsen", "Kn", 0.1, 0.01), ("reynolds", "Re*", 1.0, 1.0),
+          ("exit_mach", "exit Mach", 0.5, 0.5), ("entrance_mach", "entrance Mach", 0.3, 0.3))
+
+
+def validity(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The range of each validity indicator over the shapes, against the film model's limit.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The ``rows`` of one :func:`run_study`.
+
+    Returns
+    -------
+    dict
+        ``indicators``: per indicator ``label``, ``low``, ``high``, ``limit`` and ``ok``
+        (high <= limit); ``choked``: the lowest and highest choked fraction of the exit flow.
+    """
+    slip = bool(rows[0].get("slip", False))
+    indicators = []
+    for key, label, with_slip, without in LIMITS:
+        limit = with_slip if slip else without
+        low, high = min(r[key] for r in rows), max(r[key] for r in rows)
+        indicators.append({"label": label, "low": low, "high": high, "limit": limit,
+                           "ok": high <= limit})
+    choked = [r["choked_fraction"] for r in rows]
+    return {"indicators": indicators, "choked": (min(choked), max(choked))}
