@@ -10,14 +10,19 @@ extra), the figures and the reports.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from rich.console import Console
-
 from podsim.analysis.maneuvers import DEFAULT
+from podsim.core.errors import ArgumentError, Problem
 from podsim.core.files import check_folder, write_folder
 from podsim.core.jsonsafe import dumps as dumps_json
+from podsim.core.jsonsafe import plain
+from podsim.core.progress import Progress
+from podsim.core.progress import report as send
 from podsim.core.provenance import podsim_version
 
 #: The study's maneuvers (MODEL.md §9 and issue 4): each direction x these profiles.
@@ -26,9 +31,55 @@ DIRECTIONS = ("accelerating", "braking")
 MEAN_ACCEL = DEFAULT.mean_accel  # [m/s^2] MODEL.md §9
 DURATION = DEFAULT.duration  # [s]
 T_END = DEFAULT.t_end  # [s]
+SKIPPABLE = ("nonlinear", "verification", "figures")
+KEEPS = ("summary", "signals", "full")
 
 
-def run_study(design: str, out_dir: Path, console: Console | None = None) -> dict[str, Any]:
+# TEMP: a stub of the study settings for the CLI branch (to be replaced at merge by the study
+# helper's StudySettings). jobs and keep are checked but not used by this stub.
+@dataclass(frozen=True)
+class StudySettings:
+    mean_accel: float = DEFAULT.mean_accel
+    duration: float = DEFAULT.duration
+    t_end: float = DEFAULT.t_end
+    jerk: float = DEFAULT.jerk
+    profiles: tuple[str, ...] = PROFILES
+    directions: tuple[str, ...] = DIRECTIONS
+    skip: frozenset[str] = field(default_factory=frozenset)
+    jobs: int = 1
+    keep: str = "summary"
+
+    def __post_init__(self) -> None:
+        problems = []
+        for name in ("mean_accel", "duration", "t_end", "jerk"):
+            v = getattr(self, name)
+            least = 0.0 if name == "mean_accel" else 1e-300
+            if not (math.isfinite(v) and v >= least):
+                problems.append(Problem(name, v, "must be finite and > 0 (>= 0 for mean_accel)"))
+        for name, allowed in (("profiles", PROFILES), ("directions", DIRECTIONS),
+                              ("skip", SKIPPABLE)):
+            bad = [x for x in getattr(self, name) if x not in allowed]
+            if bad or (name != "skip" and not getattr(self, name)):
+                problems.append(Problem(name, sorted(getattr(self, name)),
+                                        f"must be some of {', '.join(allowed)}"))
+        if self.jobs < 1:
+            problems.append(Problem("jobs", self.jobs, "must be >= 1"))
+        if self.keep not in KEEPS:
+            problems.append(Problem("keep", self.keep, f"must be one of {', '.join(KEEPS)}"))
+        if problems:
+            raise ArgumentError(problems)
+
+
+class StudySummary:
+    def __init__(self, data: dict[str, Any]) -> None:
+        self.data = data
+
+    def to_dict(self) -> dict[str, Any]:
+        return dict(plain(self.data))
+
+
+def run_study(design: Any, out_dir: Path, settings: StudySettings = StudySettings(),
+              progress: Callable[[Progress], None] | None = None) -> StudySummary:
     from podsim.analysis import maneuvers
     from podsim.analysis.claims import check
     from podsim.analysis.export import combine, to_netcdf
@@ -46,15 +97,15 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
     from podsim.sizing import report
 
     check_folder(out_dir)
-    con = console or Console(quiet=True)
-    runs_wanted = [(d, k) for d in DIRECTIONS for k in PROFILES]
+    MEAN_ACCEL, DURATION, T_END = settings.mean_accel, settings.duration, settings.t_end
+    runs_wanted = [(d, k) for d in settings.directions for k in settings.profiles]
     steps = ["load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
              "nonlinear check", "claims", "verification (MuJoCo, sympy)", "figures",
              "write results"]
-    with con.status("") as status:
+    if True:
 
         def step(i: int, extra: str = "") -> None:
-            status.update(f"[{i + 1}/{len(steps)}] {steps[i]}{extra}")
+            send(progress, Progress(steps[i], i + 1, len(steps), extra.lstrip(": ")))
 
         step(0)
         explicit, intent = load_explicit(design)
@@ -71,7 +122,8 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
         entries = []
         profiles = []
         for n, (direction, kind) in enumerate(runs_wanted, start=1):
-            profile = maneuvers.standard(kind, MEAN_ACCEL, DURATION, direction == "braking")
+            profile = maneuvers.standard(kind, MEAN_ACCEL, DURATION, direction == "braking",
+                                         settings.jerk)
             step(4, f": {profile.name} ({n}/{len(runs_wanted)})")
             ds, entry = run(models["7dof"], profile, t_end=T_END)
             runs[profile.name] = ds
@@ -79,16 +131,19 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             entries.append(entry)
         nonlinear = build_nonlinear(equilibrium, "7dof")
         for n, (profile, entry) in enumerate(zip(profiles, entries, strict=True), start=1):
+            if "nonlinear" in settings.skip:
+                break
             step(5, f": {entry['name']} ({n}/{len(entries)})")
-            entry["nonlinear_check"] = _nonlinear_check(nonlinear, profile, entry)
+            entry["nonlinear_check"] = _nonlinear_check(nonlinear, profile, entry, T_END)
         step(6)
         claims = check(runs)
         step(7)
-        verification = _verification(equilibrium)
+        verification = ({"skipped": "--skip verification"} if "verification" in settings.skip
+                        else _verification(equilibrium))
         summary = {
             "podsim_version": podsim_version(),
             "design": {"name": explicit.name, "sha256": design_hash(explicit),
-                       "source": design},
+                       "source": str(design)},
             "sizing": sizing,
             "equilibrium": eq,
             "stiffness": stiffness_rows(models["7dof"]),
@@ -97,14 +152,15 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             "maneuvers": entries,
             "maneuver_settings": {"model": "7dof", "mean_accel_m_s2": MEAN_ACCEL,
                                   "duration_s": DURATION, "t_end_s": T_END,
-                                  "jerk_limit_m_s3": maneuvers.DEFAULT_JERK,
+                                  "jerk_limit_m_s3": settings.jerk,
                                   "solver": "exact"},
             "claims": claims,
             "maneuver_warnings": warnings(entries),
             "verification": verification,
         }
         step(8)
-        figures = study_figures(explicit, equilibrium, modal, runs)
+        figures = ({} if "figures" in settings.skip
+                   else study_figures(explicit, equilibrium, modal, runs))
         step(9)
         results = combine(runs)
         files: dict[str, Any] = {
@@ -116,11 +172,7 @@ def run_study(design: str, out_dir: Path, console: Console | None = None) -> dic
             **{f"figures/{name}.png": data for name, data in figures.items()},
         }
         write_folder(out_dir, files)
-    shown = [*sorted(n for n in files if not n.startswith("figures/")),
-             f"figures/ ({len(figures)} PNG)"]
-    con.print(f"study of '{explicit.name}' written to {out_dir}/ ({', '.join(shown)})",
-              highlight=False)
-    return summary
+    return StudySummary(summary)
 
 
 def _verification(equilibrium: Any) -> dict[str, Any]:
@@ -137,7 +189,8 @@ def _verification(equilibrium: Any) -> dict[str, Any]:
         return {"skipped": str(exc)}
 
 
-def _nonlinear_check(model: Any, profile: Any, entry: dict[str, Any]) -> dict[str, Any]:
+def _nonlinear_check(model: Any, profile: Any, entry: dict[str, Any],
+                     t_end: float = T_END) -> dict[str, Any]:
     """The same maneuver on the nonlinear 7-DOF model (gap force laws kept, speed-dependent
     EDS; :mod:`podsim.models.nonlinear`): does it touch down, and what margin is left."""
     from podsim.analysis.simulation import run
@@ -146,7 +199,7 @@ def _nonlinear_check(model: Any, profile: Any, entry: dict[str, Any]) -> dict[st
         return {"touchdown": False, "min_cushion_gap_m": entry["min_cushion_gap_m"],
                 "min_magnet_gap_m": entry["min_magnet_gap_m"], "touchdown_time_s": None,
                 "touchdown_element": None, "note": "cruise: at rest in both models"}
-    _, found = run(model, profile, t_end=T_END)
+    _, found = run(model, profile, t_end=t_end)
     keys = ("touchdown", "touchdown_time_s", "touchdown_element", "min_cushion_gap_m",
             "min_magnet_gap_m", "peak")
     return {k: found[k] for k in keys}
