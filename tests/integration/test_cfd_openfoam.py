@@ -17,7 +17,7 @@ from podsim.cfd.cases.plenum_case import PlenumCase
 from podsim.cfd.openfoam.foam import have_openfoam
 from podsim.cfd.openfoam.runner import run_cases
 from podsim.cfd.studies.liftmap import build_map
-from podsim.cli.cfd import app
+from podsim.cli.app import app as podsim_app
 from podsim.forces.gas import Ambient
 from podsim.forces.tables import shipped_map
 
@@ -78,12 +78,12 @@ def test_cli_case_json_and_cache(tmp_path: Path) -> None:
     runner = CliRunner()
     args = ["case", "--kind", "film", "--p-supply", "6 kPa", "--gap", "0.5 mm", "--json",
             "--cache-dir", str(tmp_path / "cache"), "--out", str(tmp_path / "case.json")]
-    first = runner.invoke(app, args)
+    first = runner.invoke(podsim_app, ["cfd", *args])
     assert first.exit_code == 0, first.output
     data = json.loads(first.stdout)
     assert data["status"] == "converged" and data["lift"] > 0
     assert json.loads((tmp_path / "case.json").read_text())["key"] == data["key"]
-    again = runner.invoke(app, args)
+    again = runner.invoke(podsim_app, ["cfd", *args])
     assert again.exit_code == 0
     assert json.loads(again.stdout)["lift"] == data["lift"]
     assert len(list((tmp_path / "cache").glob("*.json"))) == 1  # nothing recomputed
@@ -91,7 +91,7 @@ def test_cli_case_json_and_cache(tmp_path: Path) -> None:
 
 def test_cli_map_tiny(tmp_path: Path) -> None:
     out = tmp_path / "map.json"
-    res = CliRunner().invoke(app, [
+    res = CliRunner().invoke(podsim_app, ["cfd",
         "map", "--kind", "film", "--pressures", "6 kPa,8 kPa", "--gaps", "0.5 mm,0.7 mm",
         "--degree", "1", "--cache-dir", str(tmp_path / "cache"), "--out", str(out)])
     assert res.exit_code == 0, res.output

@@ -75,7 +75,7 @@ def test_bad_input_writes_nothing(broken: Path, tmp_path: Path) -> None:
     assert res.returncode == 2
     assert not out.exists()
     study_dir = tmp_path / "study"
-    res = podsim("study", "--design", str(broken), "--out", str(study_dir))
+    res = podsim("study", str(broken), "--out", str(study_dir))
     assert res.returncode == 2
     assert not study_dir.exists()
     assert list(tmp_path.iterdir()) == []

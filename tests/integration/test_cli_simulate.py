@@ -39,7 +39,8 @@ def test_simulate_out_writes_netcdf_csv_and_summary(tmp_path: Path) -> None:
                  "--t-end", "12 s", "--out", str(out))
     assert res.returncode == 0, res.stderr
     assert "scurve" in res.stdout
-    assert {p.name for p in out.iterdir()} == {"results.nc", "results.csv", "summary.json"}
+    assert {p.name for p in out.iterdir()} == {"results.nc", "results.csv", "summary.json",
+                                               "podsim-manifest.json"}
     with xr.open_dataset(out / "results.nc", engine="scipy") as ds:
         assert list(ds["dof"].values) == ["heave", "pitch", "roll"]
         assert ds.attrs["design"] == "industrial-pod"
@@ -93,7 +94,128 @@ def test_simulate_bad_input_exits_2_naming_the_option(tmp_path: Path, args: list
 
 def test_csv_profile_rejects_mean_accel(tmp_path: Path) -> None:
     f = tmp_path / "p.csv"
-    f.write_text("t, a\n0, 0\n1, 1\n")
+    f.write_text("t [s], a [m/s^2]\n0, 0\n1, 1\n")
     res = podsim("simulate", "--profile", str(f), "--mean-accel", "0.3g")
     assert res.returncode == 2
     assert "--mean-accel" in res.stderr and "CSV" in res.stderr
+
+
+def test_bare_numbers_are_si() -> None:
+    res = podsim("simulate", "--model", "3dof", "--duration", "10", "--mean-accel", "4.9",
+                 "--speed", "100", "--dt", "0.01", "--json")
+    assert res.returncode == 0, res.stderr
+    e = json.loads(res.stdout)["maneuver"]
+    assert e["mean_accel_m_s2"] == pytest.approx(4.9) and e["duration_s"] == 10.0
+    eq = json.loads(podsim("equilibrium", "--speed", "100", "--json").stdout)
+    assert eq["speed_m_s"] == 100.0
+
+
+@pytest.mark.parametrize(("args", "warning"), [
+    (["--profile", "constant", "--jerk", "3"], "--jerk = 3.0: is ignored"),
+    (["--t-end", "5"], "--t-end = 5.0: is shorter than the maneuver (10 s)"),
+    (["--set", "drive.front_share=0.4", "--set", "drive.front_share=0.5"],
+     "--set drive.front_share is given more than once; the last value, '0.5', is used"),
+])
+def test_ignored_or_overridden_options_say_so(args: list[str], warning: str) -> None:
+    res = podsim("simulate", "--model", "3dof", "--dt", "0.01", "--json", *args)
+    assert res.returncode == 0, res.stderr
+    assert "warning: " + warning in " ".join(res.stderr.split())
+
+
+def test_last_set_wins() -> None:
+    res = podsim("equilibrium", "--json", "--set", "operating.speed=50",
+                 "--set", "operating.speed=60")
+    assert res.returncode == 0 and json.loads(res.stdout)["speed_m_s"] == 60.0
+
+
+def test_csv_without_a_unit_header_is_rejected(tmp_path: Path) -> None:
+    """Regression: the first row of a headerless file was silently read as the header."""
+    f = tmp_path / "nohead.csv"
+    f.write_text("0, 0\n1, 1\n2, 0\n")
+    res = podsim("simulate", "--profile", str(f))
+    assert res.returncode == 2
+    assert "invalid argument" in res.stderr and "invalid design" not in res.stderr
+    assert "must be a header naming each column's unit" in " ".join(res.stderr.split())
+
+
+def test_csv_in_the_wrong_time_unit_is_refused_before_running(tmp_path: Path) -> None:
+    """Hours written in a [min] column: 121 min, 1.5 x at 1 ms, ~7.8 GB of output."""
+    f = tmp_path / "hours.csv"
+    f.write_text("time [min], accel [g]\n0, 0\n1, 0.1\n120, 0.1\n121, 0\n")
+    out = tmp_path / "never"
+    res = podsim("simulate", "--profile", str(f), "--out", str(out))
+    assert res.returncode == 2
+    message = " ".join(res.stderr.split())
+    assert "--t-end/--dt" in message and "x 8 bytes = 7.84 GB" in message
+    assert "time unit" in message and not out.exists()
+
+
+def test_large_run_is_announced() -> None:
+    # 200,001 samples x 66 signals of the 3-DOF view x 8 bytes = 106 MB > 100 MB.
+    res = podsim("simulate", "--model", "3dof", "--profile", "cruise", "--t-end", "2000",
+                 "--dt", "0.01", "--json")
+    assert res.returncode == 0, res.stderr
+    assert "warning: large run: 200,001 samples" in " ".join(res.stderr.split())
+
+
+def test_json_errors_go_to_stderr_as_json() -> None:
+    res = podsim("simulate", "--dt", "0", "--json")
+    assert res.returncode == 2 and res.stdout == ""
+    doc = json.loads(res.stderr)
+    assert doc["error"] == "argument" and doc["exit_code"] == 2
+    assert doc["problems"][0]["field"] == "--dt" and doc["problems"][0]["value"] == 0.0
+
+
+@pytest.mark.parametrize("args", [["--dt", "0 s"], ["--solver", "euler"], ["--model", "9dof"],
+                                  ["--profile", "zigzag"], ["--out", ""]])
+def test_argument_errors_are_not_design_errors(args: list[str]) -> None:
+    res = podsim("simulate", *args)
+    assert res.returncode == 2
+    assert "invalid argument" in res.stderr and "invalid design" not in res.stderr
+
+
+def test_empty_out_is_an_error_not_the_current_folder(tmp_path: Path) -> None:
+    """Regression: ``--out ''`` wrote the results into the current folder."""
+    import os
+    import subprocess
+    import sys
+
+    # Absolute source paths: the run happens in tmp_path.
+    path = [str(Path(p).resolve()) for p in os.environ.get("PYTHONPATH", "").split(os.pathsep)
+            if p]
+    res = subprocess.run([sys.executable, "-m", "podsim", "simulate", "--out", ""],
+                         capture_output=True, text=True, cwd=tmp_path, timeout=300,
+                         check=False, env={**os.environ, "PYTHONPATH": os.pathsep.join(path)})
+    assert res.returncode == 2 and "must not be empty" in res.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_rerun_replaces_the_earlier_results_whole(tmp_path: Path) -> None:
+    import os
+    import stat
+
+    from podsim.core.files import MANIFEST, write_folder
+
+    out = tmp_path / "run"
+    # An earlier podsim run that wrote a file this run does not write.
+    write_folder(out, {"summary.json": "{}", "figures/old.png": b"old"})
+    old = os.umask(0o022)
+    try:
+        res = podsim("simulate", "--model", "3dof", "--dt", "0.01", "--out", str(out))
+    finally:
+        os.umask(old)
+    assert res.returncode == 0, res.stderr
+    assert sorted(p.name for p in out.iterdir()) == [MANIFEST, "results.csv", "results.nc",
+                                                    "summary.json"]
+    assert stat.S_IMODE(out.stat().st_mode) == 0o755
+    assert stat.S_IMODE((out / "results.csv").stat().st_mode) == 0o644
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_a_folder_of_the_users_is_not_touched(tmp_path: Path) -> None:
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep")
+    res = podsim("simulate", "--out", str(mine))
+    assert res.returncode == 2 and "podsim did not write" in res.stderr
+    assert [p.name for p in mine.iterdir()] == ["notes.txt"]

@@ -1,5 +1,5 @@
-"""``podsim verify`` end to end through typer (the command mounted on a local app, as the
-main CLI mounts it with ``app.command("verify")(verify_command)``)."""
+"""``podsim verify`` end to end through typer, on the main app (in-process, so the tests can
+patch the engines)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 import typer
 from typer.testing import CliRunner
 
-from podsim.cli.verify import verify_command
+from podsim.cli.app import app as podsim_app
 
 pytest.importorskip("mujoco", reason="MuJoCo is the 'verify' extra (podsim[verify])")
 pytest.importorskip("sympy", reason="sympy is the 'verify' extra (podsim[verify])")
@@ -18,14 +18,7 @@ pytest.importorskip("sympy", reason="sympy is the 'verify' extra (podsim[verify]
 
 @pytest.fixture(scope="module")
 def app() -> typer.Typer:
-    app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
-    app.command("verify")(verify_command)
-
-    @app.command("noop")
-    def noop() -> None:  # a second command keeps "verify" a subcommand, as in podsim
-        """Nothing."""
-
-    return app
+    return podsim_app
 
 
 def run(app: typer.Typer, *args: str) -> object:
@@ -34,7 +27,7 @@ def run(app: typer.Typer, *args: str) -> object:
 
 @pytest.mark.parametrize("args", [(), ("asymmetric-pod", "--model", "7dof")],
                          ids=["default", "asymmetric-7dof"])
-def test_json_table_passes_the_issue_targets(app: typer.Typer, args: tuple[str, ...]) -> None:
+def test_json_table_passes_the_targets(app: typer.Typer, args: tuple[str, ...]) -> None:
     res = run(app, *args, "--json")
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
@@ -94,4 +87,9 @@ def test_missed_target_exits_1_after_the_table(app: typer.Typer,
     res = run(app, "--json")
     assert res.exit_code == 1
     assert json.loads(res.stdout)["passed"] is False
+    doc = json.loads(res.stderr)  # with --json the failure is JSON on stderr too
+    assert doc["error"] == "check-failed" and doc["exit_code"] == 1
+    assert "verification failed" in doc["message"] and "MAC" in doc["message"]
+    res = run(app)
+    assert res.exit_code == 1
     assert "verification failed" in res.stderr and "MAC" in res.stderr

@@ -13,7 +13,7 @@ from podsim.assembly.build import pad_model
 from podsim.cfd.cases.axisym import ThinFilmCase
 from podsim.cfd.openfoam.runner import CaseResult
 from podsim.cfd.studies.liftmap import build_map, stiffness_check
-from podsim.cli.cfd import app
+from podsim.cli.app import app as podsim_app
 from podsim.core.errors import DesignError
 from podsim.design import Design
 from podsim.forces.cushion_map import CushionMap
@@ -129,7 +129,7 @@ def test_power_law_stiffness_check_agrees() -> None:
     ],
 )
 def test_cli_bad_input_names_the_option(args: list[str], field: str) -> None:
-    res = CliRunner().invoke(app, args)
+    res = CliRunner().invoke(podsim_app, ["cfd", *args])
     assert res.exit_code == 2, res.output
     assert field in res.output and "error" in res.output
 
@@ -140,6 +140,6 @@ def test_design_error_is_a_value_error() -> None:
 
 def test_cli_bad_input_writes_no_output(tmp_path: Path) -> None:
     out = tmp_path / "map.json"
-    res = CliRunner().invoke(app, ["map", "--gaps", "1 mm,x", "--out", str(out)])
+    res = CliRunner().invoke(podsim_app, ["cfd", "map", "--gaps", "1 mm,x", "--out", str(out)])
     assert res.exit_code == 2
     assert not out.exists() and not list(tmp_path.iterdir())

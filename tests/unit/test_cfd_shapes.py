@@ -9,7 +9,7 @@ import pytest
 
 from podsim.cfd.studies.shapestudy import StudyPoint, plenum_lift, richardson, run_study
 from podsim.cli.cfd_shapes import shapes
-from podsim.core.errors import DesignError
+from podsim.core.errors import ArgumentError, DesignError
 from podsim.film.reynolds import FilmGrid, Orifice, solve_fed, solve_film
 from podsim.film.shapes import make_shape, shape_names
 from podsim.forces.gas import Ambient
@@ -154,12 +154,12 @@ def test_study_point_and_names() -> None:
 
 
 def test_cli_bad_pressure() -> None:
-    with pytest.raises(DesignError) as exc:
+    with pytest.raises(ArgumentError) as exc:
         shapes(pressure="-5 kPa", point="design")
     assert exc.value.problems[0].field == "--pressure"
-    with pytest.raises(DesignError, match="--gap"):
+    with pytest.raises(ArgumentError, match="--gap"):
         shapes(gap="3 kg", point="design")
-    with pytest.raises(DesignError, match="--point"):
+    with pytest.raises(ArgumentError, match="--point"):
         shapes(point="everything")
 
 

@@ -1,223 +1,215 @@
-"""The ``podsim`` command line: parses, calls the public API, prints. No physics here."""
+"""The ``podsim`` command line: parses, calls the library, prints. No physics here.
+
+Every command is a plain function below (or in :mod:`podsim.cli.cfd`,
+:mod:`podsim.cli.cfd_shapes`, :mod:`podsim.cli.verify`), registered in one table at the end
+of this module under the one error handler :func:`podsim.cli.common.command`. The library is
+imported inside the commands, so ``podsim --help`` loads neither numpy nor scipy.
+"""
 
 from __future__ import annotations
 
 import json
-import sys
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
-from functools import wraps
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any, TypeVar
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.table import Table
-from rich.text import Text
 
-from podsim.api import explicit as load_explicit
-from podsim.cli.cfd import app as cfd_app
-from podsim.cli.show import print_equilibrium, print_modes, print_run
-from podsim.cli.verify import verify_command
-from podsim.core.errors import DesignError, PodsimError, Problem, SolverError
-from podsim.core.jsonsafe import dumps
+from podsim.cli import cfd, cfd_shapes, common, verify
+from podsim.cli.common import say, warn
+from podsim.core.errors import ArgumentError, Problem
 
-app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
-                  no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False)
-design_app = typer.Typer(help="Design files: show, validate, size.", no_args_is_help=True)
-app.add_typer(design_app, name="design")
-app.add_typer(cfd_app, name="cfd")
-app.command("verify")(verify_command)
+if TYPE_CHECKING:
+    from podsim.design.schema import Design
 
-# Wide tables when piped (rich would fold them to 80 columns).
-out = Console(width=None if sys.stdout.isatty() else 140)
-err = Console(stderr=True, width=None if sys.stderr.isatty() else 140)
 DEFAULT_DESIGN = "industrial-pod"
-F = TypeVar("F", bound=Callable[..., Any])
 
-DesignArg = Annotated[str, typer.Argument(help="Preset name or TOML file (design or intent).")]
-JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable output.")]
+DesignArg = Annotated[str, typer.Argument(
+    help="Preset name (podsim design list) or TOML file, design or intent.")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable output on stdout "
+                                                      "(errors as JSON on stderr).")]
+SetOpt = Annotated[list[str] | None, typer.Option(
+    "--set", help="Change a field of the explicit design: PATH=VALUE, e.g. "
+                  "--set drive.mode=coupled --set 'drive.stiffness=5 MN/m'; repeatable "
+                  "(default: no change).")]
+SpeedOpt = Annotated[str | None, typer.Option(
+    "--speed", help="Off-design speed: a bare number is m/s, or e.g. '100 km/h' "
+                    "(default: the design's).")]
+ModelOpt = Annotated[str, typer.Option("--model", help="View: 3dof, 4dof or 7dof.")]
 
-
-def _friendly(func: F) -> F:
-    """Turn podsim's own errors into a message and an exit code (2 input, 3 solver)."""
-
-    @wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return func(*args, **kwargs)
-        except DesignError as exc:
-            _fail("error: ", exc)
-            raise typer.Exit(2) from None
-        except SolverError as exc:
-            _fail("solver error: ", exc)
-            raise typer.Exit(3) from None
-        except PodsimError as exc:
-            _fail("error: ", exc)
-            raise typer.Exit(2) from None
-
-    return wrapper  # type: ignore[return-value]
+#: The library's maneuver and run parameters, as the options that set them.
+RUN_OPTIONS = {"profile": "--profile", "mean_accel": "--mean-accel", "duration": "--duration",
+               "jerk": "--jerk", "t_end": "--t-end", "dt": "--dt", "solver": "--solver",
+               "model": "--model", "t_end/dt": "--t-end/--dt", "braking": "--braking"}
 
 
-def _fail(prefix: str, exc: Exception) -> None:
-    # Text, not markup: messages contain "[mass]" and the like.
-    err.print(Text.assemble((prefix, "bold red"), str(exc)), highlight=False)
+# ---- design files -------------------------------------------------------------------------
 
-
-def print_json(data: Any) -> None:
-    sys.stdout.write(dumps(data))
-
-
-def _fmt(value: Any) -> str:
-    if isinstance(value, bool) or value is None:
-        return str(value)
-    if isinstance(value, float):
-        return f"{value:.6g}"
-    return str(value)
-
-
-@design_app.command("list")
 def design_list() -> None:
     """List the built-in presets."""
     from podsim.design import preset_names
 
     for name in preset_names():
-        out.print(name)
+        say(name)
 
 
-@design_app.command("show")
-@_friendly
 def design_show(design: DesignArg, as_json: JsonOpt = False) -> None:
-    """Show a preset or file with every value in SI units and its source note."""
-    from podsim.design import design_hash, dumps, load, to_dict
+    """Print a preset or file as TOML, every value in SI units with its source note.
 
-    obj = load(design)
+    The output is the design file itself (valid TOML, the same as ``podsim design export``);
+    the notes table and the hint go to stderr.
+    """
+    import sys
+
+    from podsim import api
+    from podsim.design import design_hash, dumps, to_dict
+
+    obj = api.load(design)
     if as_json:
-        print_json({"sha256": design_hash(obj), **to_dict(obj)})
+        common.print_json({"sha256": design_hash(obj), **to_dict(obj)})
         return
-    out.print(dumps(obj), markup=False, highlight=False)
+    sys.stdout.write(dumps(obj))
+    sys.stdout.flush()
     if obj.notes:
-        table = Table(title="Sources and reasons", show_lines=False)
+        from rich.table import Table
+
+        table = Table(title="Sources and reasons (the notes table of the file)")
         table.add_column("field")
         table.add_column("note")
         for key, note in obj.notes.items():
             table.add_row(key, note)
-        out.print(table)
+        common.err().print(table)
+    common.err().print(f"to save it as a file: podsim design export {design} -o FILE.toml",
+                       markup=False, highlight=False)
 
 
-@design_app.command("validate")
-@_friendly
-def design_validate(design: DesignArg) -> None:
-    """Validate a design or intent file; exit code 2 names every broken rule."""
-    from podsim.design import design_hash, load
+def design_export(
+    design: DesignArg,
+    output: Annotated[str, typer.Option("-o", "--output", help="The TOML file to write.")],
+) -> None:
+    """Write a preset or file as a TOML file that loads to the same design (same sha256)."""
+    from podsim import api
+    from podsim.design import design_hash, save
 
-    obj = load(design)
-    out.print(f"valid {obj.kind} '{obj.name}' (sha256 {design_hash(obj)[:16]}...)",
-              highlight=False)
+    target = common.out_file("-o", output)
+    assert target is not None
+    obj = api.load(design)
+    save(obj, target, "-o")
+    say(f"wrote {obj.kind} '{obj.name}' to {target} (sha256 {design_hash(obj)[:16]}...)")
 
 
-@design_app.command("size")
-@_friendly
+def design_validate(design: DesignArg, as_json: JsonOpt = False) -> None:
+    """Check a design or intent: every rule of the file, and the physics (an intent must
+    size, a design must levitate and fit its tube). Exit code 2 names every broken rule."""
+    from podsim import api
+    from podsim.design import design_hash
+
+    obj = api.validate(design)
+    digest = design_hash(obj)
+    if as_json:
+        common.print_json({"valid": True, "kind": obj.kind, "name": obj.name, "sha256": digest})
+        return
+    say(f"valid {obj.kind} '{obj.name}' (sha256 {digest[:16]}...)")
+
+
 def design_size(
     intent: DesignArg,
-    output: Annotated[Path, typer.Option("-o", "--output", help="Explicit design to write.")],
+    output: Annotated[str, typer.Option("-o", "--output", help="Explicit design to write.")],
 ) -> None:
     """Size a design intent into an explicit design file."""
-    from podsim.design import Intent, load, save
-    from podsim.sizing import size
+    from podsim import api
+    from podsim.design import Intent, save
 
-    obj = load(intent)
+    target = common.out_file("-o", output)
+    assert target is not None
+    obj = api.load(intent)
     if not isinstance(obj, Intent):
-        raise DesignError(Problem("intent", intent, "is an explicit design, not an intent"))
-    design = size(obj)
-    save(design, output)
-    out.print(f"wrote {output}", highlight=False)
+        raise ArgumentError(Problem("INTENT", intent, "is an explicit design, not an intent"))
+    save(api.size(obj), target, "-o")
+    say(f"wrote {target}")
 
 
-@app.command("size")
-@_friendly
+# ---- one design: sizing, statics, modes ---------------------------------------------------
+
+def _changes(settings: list[str] | None) -> dict[str, object]:
+    """``--set PATH=VALUE`` items as changes (values as JSON, else as text, so unit strings
+    such as '5 MN/m' work); a path given twice keeps its last value, with a warning."""
+    changes: dict[str, object] = {}
+    for item in settings or []:
+        path, sep, raw = item.partition("=")
+        path = path.strip()
+        if not sep or not path:
+            raise ArgumentError(Problem("--set", item, "must be PATH=VALUE, e.g. "
+                                        "drive.mode=coupled"))
+        try:
+            value: object = json.loads(raw)
+        except json.JSONDecodeError:
+            value = raw.strip()
+        if path in changes:
+            warn(f"--set {path} is given more than once; the last value, {raw.strip()!r}, "
+                 "is used")
+        changes[path] = value
+    return changes
+
+
+def _design(design: str, settings: list[str] | None = None, speed: str | None = None
+            ) -> Design:
+    """The explicit design (an intent is sized) with the ``--set`` and ``--speed`` changes."""
+    from podsim import api
+
+    changes = _changes(settings)
+    if speed is not None:
+        if "operating.speed" in changes:
+            warn("--speed overrides --set operating.speed")
+        changes["operating.speed"] = common.quantity("--speed", speed, "speed")
+    explicit = api.size(design)
+    if not changes:
+        return explicit
+    with common.options_named({"operating.speed": "--speed"} if speed is not None else {}):
+        return explicit.replace(changes)
+
+
 def size_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False) -> None:
-    """Preliminary sizing: pressures, air flow, magnet arrays, load shares (MODEL.md §5)."""
+    """Preliminary sizing: pressures, air flow, magnet arrays, load shares."""
+    from podsim import api
     from podsim.sizing import report
 
-    explicit, intent = load_explicit(design)
+    explicit, intent = api.explicit(design)
     rep = report(explicit, intent)
     if as_json:
-        print_json(rep.to_dict())
+        common.print_json(rep.to_dict())
         return
+    from rich.table import Table
+
     table = Table(title=f"Sizing of '{explicit.name}'")
     table.add_column("quantity")
     table.add_column("value", justify="right")
     table.add_column("unit")
     for row in rep.rows:
-        table.add_row(row.label, _fmt(row.value), row.unit)
-    out.print(table)
+        value = f"{row.value:.6g}" if isinstance(row.value, float) else str(row.value)
+        table.add_row(row.label, value, row.unit)
+    common.out().print(table)
     for w in rep.warnings:
-        out.print(Text.assemble(("warning: ", "yellow"), w), highlight=False)
+        warn(w)
 
 
-def _at_speed(explicit: Any, speed: str | None) -> Any:
-    """The design at an off-design speed given on the command line."""
-    from podsim.core.units import parse_quantity
-
-    if speed is None:
-        return explicit
-    try:
-        return explicit.replace({"operating.speed": parse_quantity(speed, "speed")})
-    except ValueError as exc:  # DesignError is a ValueError too
-        rule = "; ".join(p.rule for p in exc.problems) if isinstance(exc, DesignError) \
-            else str(exc)
-        raise DesignError(Problem("--speed", speed, rule)) from None
-
-
-def _with_changes(explicit: Any, settings: list[str] | None) -> Any:
-    """The design with ``--set PATH=VALUE`` changes (values as JSON, else as text, so unit
-    strings such as '5 MN/m' work)."""
-    if not settings:
-        return explicit
-    changes: dict[str, object] = {}
-    for item in settings:
-        path, sep, raw = item.partition("=")
-        if not sep or not path.strip():
-            raise DesignError(Problem("--set", item, "must be PATH=VALUE, e.g. drive.mode=coupled"))
-        try:
-            changes[path.strip()] = json.loads(raw)
-        except json.JSONDecodeError:
-            changes[path.strip()] = raw.strip()
-    return explicit.replace(changes)
-
-
-SetOpt = Annotated[list[str] | None, typer.Option(
-    "--set", help="Change a field of the explicit design: PATH=VALUE, e.g. "
-                  "--set drive.mode=coupled --set 'drive.stiffness=5 MN/m'. Repeatable.")]
-SpeedOpt = Annotated[str | None, typer.Option(
-    "--speed", help="Off-design speed, e.g. '100 km/h' (default: the design's).")]
-
-
-@app.command("equilibrium")
-@_friendly
-def equilibrium_cmd(
-    design: DesignArg = DEFAULT_DESIGN,
-    as_json: JsonOpt = False,
-    speed: SpeedOpt = None,
-    settings: SetOpt = None,
-) -> None:
+def equilibrium_cmd(design: DesignArg = DEFAULT_DESIGN, as_json: JsonOpt = False,
+                    speed: SpeedOpt = None, settings: SetOpt = None) -> None:
     """Static equilibrium with the nonlinear force laws, and each element's linearisation."""
-    from podsim.equilibrium import solve
+    from podsim import api
 
-    eq = solve(_at_speed(_with_changes(load_explicit(design)[0], settings), speed))
-    data = eq.to_dict()
+    data = api.solve_equilibrium(_design(design, settings, speed)).to_dict()
     if as_json:
-        print_json(data)
+        common.print_json(data)
         return
+    from podsim.cli.show import print_equilibrium
+
     print_equilibrium(data)
 
 
-@app.command("modes")
-@_friendly
 def modes_cmd(
     design: DesignArg = DEFAULT_DESIGN,
-    model: Annotated[str, typer.Option("--model", help="View: 3dof, 4dof or 7dof.")] = "3dof",
+    model: ModelOpt = "3dof",
     as_json: JsonOpt = False,
     speed: SpeedOpt = None,
     settings: SetOpt = None,
@@ -226,167 +218,203 @@ def modes_cmd(
         help="Include the stiffness of the static forces turning with the body.")] = True,
 ) -> None:
     """Natural frequencies, damping ratios and mode shapes of a vibration model."""
-    from podsim.analysis.modal import modes
-    from podsim.models.views import build
+    from podsim import api
+    from podsim.models.scope import scope
 
-    explicit = _at_speed(_with_changes(load_explicit(design)[0], settings), speed)
-    result = modes(build(explicit, model, geometric=geometric))
-    data = result.to_dict()
+    explicit = _design(design, settings, speed)
+    with common.options_named({"model": "--model"}):
+        lm = api.linear_model(explicit, model, geometric=geometric)
+    data = api.modes(lm).to_dict()
+    data["scope"] = scope(lm)
     if as_json:
-        print_json(data)
+        common.print_json(data)
         return
+    from podsim.cli.show import print_modes
+
+    say(data["scope"])
     print_modes(data)
 
 
-@app.command("simulate")
-@_friendly
+# ---- maneuvers ----------------------------------------------------------------------------
+
 def simulate_cmd(
     design: DesignArg = DEFAULT_DESIGN,
-    model: Annotated[str, typer.Option("--model", help="View: 3dof, 4dof or 7dof.")] = "7dof",
+    model: ModelOpt = "7dof",
     profile: Annotated[str, typer.Option(
-        "--profile", help="cruise, constant, linear, scurve, or a CSV file (time, accel).")
-    ] = "constant",
+        "--profile", help="cruise, constant, linear, scurve, or a CSV file with a header "
+                          "giving units, e.g. 'time [s], accel [g]'.")] = "constant",
     mean_accel: Annotated[str | None, typer.Option(
-        "--mean-accel", help="Mean acceleration over the maneuver, e.g. 0.5g or '4.9 m/s^2' "
-                             "[default: 0.5g].")] = None,
+        "--mean-accel", help="Mean acceleration over the maneuver: a bare number is m/s^2, "
+                             "or e.g. 0.5g, '4.9 m/s^2' (default: 0.5g).")] = None,
     duration: Annotated[str | None, typer.Option(
-        "--duration", help="Maneuver length T, e.g. 10s [default: 10 s].")] = None,
+        "--duration", help="Maneuver length T: a bare number is s, or e.g. '10 s' "
+                           "(default: 10 s).")] = None,
     braking: Annotated[bool, typer.Option("--braking", help="Brake instead of accelerate.")
                        ] = False,
     jerk: Annotated[str | None, typer.Option(
-        "--jerk", help="S-curve jerk limit [default: 2.5 m/s^3].")] = None,
-    t_end: Annotated[str | None, typer.Option(
-        "--t-end", help="Simulated time [default: 1.5 T].")] = None,
-    dt: Annotated[str | None, typer.Option(
-        "--dt", help="Output step [default: 20 samples per period of the highest mode].")
+        "--jerk", help="S-curve jerk limit: a bare number is m/s^3 (default: 2.5 m/s^3).")
     ] = None,
+    t_end: Annotated[str | None, typer.Option(
+        "--t-end", help="Simulated time: a bare number is s (default: 1.5 T).")] = None,
+    dt: Annotated[str | None, typer.Option(
+        "--dt", help="Output step: a bare number is s (default: 20 samples per period of "
+                     "the highest mode, at most 10 ms).")] = None,
     solver: Annotated[str | None, typer.Option(
         "--solver", help="exact (expm, first-order hold), ode (solve_ivp Radau) or lsoda "
-                         "[default: exact; lsoda with --nonlinear].")] = None,
+                         "(default: exact; lsoda with --nonlinear).")] = None,
     nonlinear: Annotated[bool, typer.Option(
         "--nonlinear", help="Keep the cushion and EDS force laws (large gap changes, speed "
                             "changes); stops at a touchdown.")] = False,
-    out_dir: Annotated[Path | None, typer.Option(
-        "--out", help="Write results.nc, results.csv and summary.json here.")] = None,
+    out_dir: Annotated[str | None, typer.Option(
+        "--out", help="Results folder: results.nc, results.csv, summary.json; an earlier "
+                      "podsim results folder there is replaced (default: none).")] = None,
     as_json: JsonOpt = False,
     speed: SpeedOpt = None,
     settings: SetOpt = None,
 ) -> None:
-    """Response of a vibration model to an accelerating or braking maneuver (MODEL.md §9)."""
-    from podsim.analysis.simulation import run, warnings
-    from podsim.core.files import check_folder
-    from podsim.models.nonlinear import build_nonlinear
-    from podsim.models.views import build
+    """Response of a vibration model to an accelerating or braking maneuver."""
+    from podsim import api
+    from podsim.analysis import maneuvers, runinfo
 
-    if out_dir is not None:
-        check_folder(out_dir)
-    explicit = _at_speed(_with_changes(load_explicit(design)[0], settings), speed)
-    prof = _profile(profile, mean_accel, duration, braking, jerk)
-    names = {"model": "--model", "dt": "--dt", "t_end": "--t-end", "solver": "--solver"}
-    with _options_named(names):
-        lm = build_nonlinear(explicit, model) if nonlinear else build(explicit, model)
-        ds, entry = run(lm, prof, t_end=_time("--t-end", t_end), dt=_time("--dt", dt),
-                        solver=solver)
-    data = _run_summary(explicit, entry, ds)
-    data["warnings"] = warnings([entry])
-    if out_dir is not None:
-        _write_run(out_dir, ds, data)
+    out_path = common.out_folder("--out", out_dir)
+    j = common.maybe_quantity("--jerk", jerk, "jerk")
+    end = common.maybe_quantity("--t-end", t_end, "time")
+    step = common.maybe_quantity("--dt", dt, "time")
+    with common.options_named(RUN_OPTIONS):
+        prof = maneuvers.profile(profile, mean_accel=common.maybe_acceleration(
+            "--mean-accel", mean_accel), duration=common.maybe_quantity(
+            "--duration", duration, "time"), jerk=j, braking=braking)
+    common.warn_problems(maneuvers.unused_settings([prof.kind], prof.duration, jerk=j,
+                                                   t_end=end), RUN_OPTIONS)
+    explicit = _design(design, settings, speed)
+    with common.options_named(RUN_OPTIONS):
+        lm = (api.nonlinear_model if nonlinear else api.linear_model)(explicit, model)
+        large = runinfo.check_output_size(runinfo.output_estimate(lm, prof, end, step))
+        if large:
+            warn(large)
+        ds = api.simulate(lm, prof, t_end=end, dt=step, solver=solver)
+    data = runinfo.run_record(ds, prof)
+    if out_path is not None:
+        _write_run(out_path, ds, data)
     if as_json:
-        print_json(data)
+        common.print_json(data)
         return
+    from podsim.cli.show import print_run
+
     print_run(data)
-    if out_dir is not None:
-        out.print(f"written to {out_dir}/ (results.nc, results.csv, summary.json)",
-                  highlight=False)
-
-
-def _time(option: str, value: str | None) -> float | None:
-    from podsim.core.units import parse_quantity
-
-    if value is None:
-        return None
-    try:
-        return parse_quantity(value, "time")
-    except ValueError as exc:
-        raise DesignError(Problem(option, value, str(exc))) from None
-
-
-def _profile(kind: str, mean_accel: str | None, duration: str | None, braking: bool,
-             jerk: str | None) -> Any:
-    from podsim.analysis import maneuvers
-    from podsim.core.units import parse_acceleration, parse_quantity
-
-    if kind not in maneuvers.STANDARD:
-        if not kind.lower().endswith(".csv"):
-            raise DesignError(Problem("--profile", kind, "must be one of "
-                                      f"{', '.join(maneuvers.STANDARD)} or a .csv file"))
-        for option, value in (("--mean-accel", mean_accel), ("--duration", duration),
-                              ("--jerk", jerk)):
-            if value is not None:
-                raise DesignError(Problem(option, value, "does not apply to a CSV profile "
-                                          "(the file gives a(t) and its duration)"))
-        return maneuvers.table(Path(kind), braking=braking)
-    try:
-        mean = (parse_acceleration(mean_accel) if mean_accel is not None
-                else maneuvers.DEFAULT.mean_accel)
-    except ValueError as exc:
-        raise DesignError(Problem("--mean-accel", mean_accel, str(exc))) from None
-    if mean < 0:
-        raise DesignError(Problem("--mean-accel", mean_accel, "must be >= 0; use --braking "
-                                  "to brake"))
-    length = _time("--duration", duration)
-    try:
-        j = parse_quantity(jerk, "jerk") if jerk is not None else maneuvers.DEFAULT_JERK
-    except ValueError as exc:
-        raise DesignError(Problem("--jerk", jerk, str(exc))) from None
-    with _options_named({"mean_accel": "--mean-accel", "duration": "--duration",
-                         "jerk": "--jerk"}):
-        return maneuvers.standard(kind, mean, maneuvers.DEFAULT.duration if length is None
-                                  else length, braking, j)
-
-
-@contextmanager
-def _options_named(names: dict[str, str]) -> Iterator[None]:
-    """Report the library's parameter names as the command-line options the user typed."""
-    try:
-        yield
-    except DesignError as exc:
-        raise DesignError([Problem(names.get(p.field, p.field), p.value, p.rule)
-                           for p in exc.problems]) from None
-
-
-def _run_summary(explicit: Any, entry: dict[str, Any], ds: Any) -> dict[str, Any]:
-    from podsim.core.provenance import podsim_version
-    from podsim.design import design_hash
-
-    return {"podsim_version": podsim_version(),
-            "design": {"name": explicit.name, "sha256": design_hash(explicit)},
-            "settings": json.loads(ds.attrs["settings"]), "maneuver": entry}
+    if out_path is not None:
+        say(f"written to {out_path}/ (results.nc, results.csv, summary.json)")
 
 
 def _write_run(out_dir: Path, ds: Any, data: dict[str, Any]) -> None:
     from podsim.analysis.export import csv_text, to_netcdf
     from podsim.core.files import write_folder
+    from podsim.core.jsonsafe import dumps
 
     write_folder(out_dir, {"results.nc": lambda p: to_netcdf(ds, p),
                            "results.csv": csv_text(ds), "summary.json": dumps(data)})
 
 
-@app.command("study")
-@_friendly
-def study_cmd(
-    design: Annotated[str, typer.Option("--design", help="Preset or file.")] = DEFAULT_DESIGN,
-    out_dir: Annotated[Path, typer.Option("--out", help="Output folder.")] = Path("results"),
-) -> None:
-    """The main job on a design: sizing, equilibrium, stiffness, 3-DOF and 7-DOF modes, eight
-    maneuvers (accelerating and braking x cruise, constant, linear, S-curve at 0.5 g mean over
-    10 s), the paper's claims 4-6, figures and an HTML report, written to --out."""
-    from podsim.study import run_study
+#: StudySettings' fields as the options that set them.
+STUDY_OPTIONS = {"mean_accel": "--mean-accel", "duration": "--duration", "t_end": "--t-end",
+                 "jerk": "--jerk", "profiles": "--profiles", "directions": "--directions",
+                 "skip": "--skip", "jobs": "--jobs", "keep": "--keep"}
 
-    run_study(design, out_dir, console=out)
+
+def study_cmd(
+    design: Annotated[str | None, typer.Argument(
+        help="Preset name or TOML file, design or intent (default: industrial-pod).",
+        show_default=False)] = None,
+    out_dir: Annotated[str, typer.Option(
+        "--out", help="Results folder: new, empty, or an earlier podsim results folder "
+                      "(replaced whole).")] = "results",
+    mean_accel: Annotated[str | None, typer.Option(
+        "--mean-accel", help="Mean acceleration of every maneuver: a bare number is m/s^2, "
+                             "or e.g. 0.5g (default: 0.5g).")] = None,
+    duration: Annotated[str | None, typer.Option(
+        "--duration", help="Maneuver length T: a bare number is s (default: 10 s).")] = None,
+    t_end: Annotated[str | None, typer.Option(
+        "--t-end", help="Simulated time: a bare number is s (default: 15 s).")] = None,
+    jerk: Annotated[str | None, typer.Option(
+        "--jerk", help="S-curve jerk limit: a bare number is m/s^3 (default: 2.5 m/s^3).")
+    ] = None,
+    profiles: Annotated[str, typer.Option(
+        "--profiles", help="Profiles to run, comma-separated.")
+    ] = "cruise,constant,linear,scurve",
+    directions: Annotated[str, typer.Option(
+        "--directions", help="Directions to run, comma-separated.")] = "accelerating,braking",
+    skip: Annotated[str, typer.Option(
+        "--skip", help="Parts to leave out, comma-separated: nonlinear, verification, "
+                       "figures (default: none).", show_default=False)] = "",
+    jobs: Annotated[int, typer.Option("--jobs", help="Maneuvers run at once.")] = 1,
+    keep: Annotated[str, typer.Option(
+        "--keep", help="What to write of the runs: summary, signals or full.")] = "summary",
+    design_option: Annotated[str | None, typer.Option(
+        "--design", hidden=True, help="Deprecated: give the design as the first argument.")
+    ] = None,
+) -> None:
+    """The main job on a design: sizing, equilibrium, stiffness, 3-DOF and 7-DOF modes, the
+    maneuvers (each direction x each profile), the paper's claims 4-6, the check against
+    MuJoCo and a symbolic model, figures and an HTML report, written to --out."""
+    from podsim.analysis import maneuvers
+    from podsim.study import StudySettings, run_study
+
+    if design_option is not None:
+        if design is not None:
+            raise ArgumentError(Problem("--design", design_option, (
+                f"the design is given twice (also as the argument {design!r}); --design is "
+                "deprecated, give the design as the first argument only")))
+        warn("--design is deprecated; give the design as the first argument: "
+             f"podsim study {design_option} --out DIR")
+        design = design_option
+    out_path = common.out_folder("--out", out_dir)
+    assert out_path is not None
+    given: dict[str, Any] = {
+        "mean_accel": common.maybe_acceleration("--mean-accel", mean_accel),
+        "duration": common.maybe_quantity("--duration", duration, "time"),
+        "t_end": common.maybe_quantity("--t-end", t_end, "time"),
+        "jerk": common.maybe_quantity("--jerk", jerk, "jerk"),
+        "profiles": common.names("--profiles", profiles),
+        "directions": common.names("--directions", directions),
+        "skip": frozenset(common.names("--skip", skip)) if skip.strip() else frozenset(),
+        "jobs": jobs, "keep": keep}
+    with common.options_named(STUDY_OPTIONS):
+        settings = StudySettings(**{k: v for k, v in given.items() if v is not None})
+    common.warn_problems(maneuvers.unused_settings(
+        settings.profiles, settings.duration, jerk=given["jerk"], t_end=settings.t_end),
+        STUDY_OPTIONS)
+    with common.progress_line() as progress:
+        run_study(design or DEFAULT_DESIGN, out_path, settings, progress=progress)
+    shown = sorted(p.name + ("/" if p.is_dir() else "") for p in out_path.iterdir())
+    say(f"study written to {out_path}/ ({', '.join(shown)})")
+
+
+# ---- the one registration table -----------------------------------------------------------
+
+app = typer.Typer(help="podsim: levitation and vibration dynamics of hyperloop pods.",
+                  no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
+                  rich_markup_mode=None)
+design_app = typer.Typer(help="Design files: list, show, export, validate, size.",
+                         no_args_is_help=True, rich_markup_mode=None)
+cfd_app = typer.Typer(help="Air-cushion CFD with OpenFOAM: one case, a lift map, the "
+                           "cushion shape study.", no_args_is_help=True, rich_markup_mode=None)
+
+COMMANDS: dict[typer.Typer, dict[str, Callable[..., None]]] = {
+    app: {"size": size_cmd, "equilibrium": equilibrium_cmd, "modes": modes_cmd,
+          "simulate": simulate_cmd, "study": study_cmd, "verify": verify.verify_command},
+    design_app: {"list": design_list, "show": design_show, "export": design_export,
+                 "validate": design_validate, "size": design_size},
+    cfd_app: {"case": cfd.case_cmd, "map": cfd.map_cmd, "shapes": cfd_shapes.shapes},
+}
+for _group, _commands in COMMANDS.items():
+    for _name, _func in _commands.items():
+        _group.command(_name)(common.command(_func))
+app.add_typer(design_app, name="design")
+app.add_typer(cfd_app, name="cfd")
 
 
 def main() -> None:
+    """The ``podsim`` entry point."""
     app()
 
 
