@@ -45,7 +45,9 @@ def _pad(design: str) -> tuple[Any, Any]:
     from podsim import api
     from podsim.cfd.studies.liftmap import plenum_pad
 
-    return plenum_pad(api.size(design))
+    explicit = api.size(design)
+    with common.options_named({"pads": "--design"}):  # the design is fine, the choice is not
+        return plenum_pad(explicit)
 
 
 def case_cmd(

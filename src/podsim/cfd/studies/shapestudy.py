@@ -1,4 +1,4 @@
-"""Cushion shape study: ten planforms of equal area at the same pressure and gap (issue 6).
+"""Cushion shape study: ten planforms of equal area at the same pressure and gap.
 
 Two operating points, both with every parameter equal across shapes except the planform:
 
