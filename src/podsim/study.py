@@ -211,6 +211,7 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     """
     from podsim.analysis import maneuvers
     from podsim.analysis.claims import check
+    from podsim.analysis.export import write_results
     from podsim.analysis.modal import modes
     from podsim.analysis.simulation import run, warnings
     from podsim.api import explicit as load_explicit
@@ -286,25 +287,12 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
         "summary.json": dumps_json(summary.to_dict()),
         "report.md": render_markdown(summary, figures),
         "report.html": render_html(summary, figures),
-        "results.nc": lambda path: _write_results(runs, path, settings.keep),
+        "results.nc": lambda path: write_results(runs, path, keep=settings.keep),
         **{f"figures/{name}.png": data for name, data in figures.items()},
     }
     step("write results", f"{len(files)} files to {out_dir}")
     write_folder(out_dir, files, "out_dir")
     return summary
-
-
-def _write_results(runs: dict[str, xr.Dataset], path: Path, keep: str) -> None:
-    """Write the runs to ``results.nc``.
-
-    The one call site of the results writer. MERGE: replace the body with
-    ``write_results(runs, path, keep=keep)`` from :mod:`podsim.analysis.export` once that
-    exists; until then every signal of every run is written and ``keep`` is not used yet.
-    """
-    from podsim.analysis.export import combine, to_netcdf
-
-    del keep  # see the docstring
-    to_netcdf(combine(runs), path)
 
 
 def _with_check(entry: RunSummary, found: RunMeasures) -> RunSummary:

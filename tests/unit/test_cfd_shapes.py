@@ -154,12 +154,12 @@ def test_study_point_and_names() -> None:
 
 
 def test_cli_bad_pressure() -> None:
-    with pytest.raises(DesignError) as exc:
+    with pytest.raises(ArgumentError) as exc:
         shapes(pressure="-5 kPa", point="design")
     assert exc.value.problems[0].field == "--pressure"
-    with pytest.raises(DesignError, match="--gap"):
+    with pytest.raises(ArgumentError, match="--gap"):
         shapes(gap="3 kg", point="design")
-    with pytest.raises(DesignError, match="--point"):
+    with pytest.raises(ArgumentError, match="--point"):
         shapes(point="everything")
 
 
