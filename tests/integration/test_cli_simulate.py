@@ -37,12 +37,12 @@ def test_simulate_out_writes_netcdf_csv_and_summary(tmp_path: Path) -> None:
 
     out = tmp_path / "run"
     res = podsim("simulate", "--model", "3dof", "--profile", "scurve", "--jerk", "3 m/s^3",
-                 "--t-end", "12 s", "--out", str(out))
+                 "--t-end", "12 s", "--out", str(out), "--keep", "full", "--csv")
     assert res.returncode == 0, res.stderr
     assert "scurve" in res.stdout
     assert {p.name for p in out.iterdir()} == {"results.nc", "results.csv", "summary.json",
                                                "podsim-manifest.json"}
-    with xr.open_dataset(out / "results.nc", engine="scipy") as ds:
+    with xr.open_dataset(out / "results.nc") as ds:
         assert list(ds["dof"].values) == ["heave", "pitch", "roll"]
         assert ds.attrs["design"] == "industrial-pod"
         assert ds.attrs["profile"] == "scurve"
@@ -202,7 +202,7 @@ def test_rerun_replaces_the_earlier_results_whole(tmp_path: Path) -> None:
     write_folder(out, {"summary.json": "{}", "figures/old.png": b"old"})
     old = os.umask(0o022)
     try:
-        res = podsim("simulate", "--model", "3dof", "--dt", "0.01", "--out", str(out))
+        res = podsim("simulate", "--model", "3dof", "--dt", "0.01", "--out", str(out), "--csv")
     finally:
         os.umask(old)
     assert res.returncode == 0, res.stderr

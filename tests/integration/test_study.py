@@ -139,14 +139,17 @@ def test_summary_has_the_verification_table(summary: dict[str, Any]) -> None:
 
 
 def test_results_netcdf_holds_every_run(study: Path, summary: dict[str, Any]) -> None:
+    """The default study keeps the summary of each run (a few MB at most), not its traces."""
     import xarray as xr
 
-    with xr.open_dataset(study / "results.nc", engine="scipy") as ds:
+    assert (study / "results.nc").stat().st_size < 3e6
+    with xr.open_dataset(study / "results.nc") as ds:
         assert ds.sizes["maneuver"] == len(summary["maneuvers"])
         assert set(ds["maneuver"].values) == {m["name"] for m in summary["maneuvers"]}
         assert ds.attrs["design_sha256"] == summary["design"]["sha256"]
+        assert "time" not in ds.dims
         run = ds.sel(maneuver="braking-linear")
-        peak = float(abs(run["displacement"].sel(dof="body_heave")).max())
+        peak = float(run["peak"].sel(dof="body_heave"))
         entry = next(m for m in summary["maneuvers"] if m["name"] == "braking-linear")
         assert peak == pytest.approx(entry["peak"]["body_heave"], rel=1e-12)
 

@@ -270,7 +270,10 @@ def simulate_cmd(
     keep: Annotated[str, typer.Option(
         "--keep", help="What --out keeps of the run: summary (the measures), signals "
                        "(displacements, gaps and the profile over time) or full (every trace; "
-                       "about 22 MB of CSV for 15 s at 1 ms).")] = "signals",
+                       "2-4 MB of compressed NetCDF for 15 s at 1 ms).")] = "signals",
+    csv: Annotated[bool, typer.Option(
+        "--csv", help="Also write results.csv: what --keep keeps, as text (about 10 MB for "
+                      "signals and 22 MB for full traces of 15 s at 1 ms).")] = False,
     as_json: JsonOpt = False,
     speed: SpeedOpt = None,
     settings: SetOpt = None,
@@ -304,7 +307,7 @@ def simulate_cmd(
     found = entry(ds, prof)
     data = runinfo.run_record(ds, found)
     if out_path is not None:
-        _write_run(out_path, ds, data, keep)
+        _write_run(out_path, ds, data, keep, csv)
     if as_json:
         common.print_json(data)
         return
@@ -312,16 +315,19 @@ def simulate_cmd(
 
     print_run(found)
     if out_path is not None:
-        say(f"written to {out_path}/ (results.nc, results.csv, summary.json)")
+        say(f"written to {out_path}/ (results.nc{', results.csv' if csv else ''}, summary.json)")
 
 
-def _write_run(out_dir: Path, ds: Any, data: dict[str, Any], keep: str) -> None:
+def _write_run(out_dir: Path, ds: Any, data: dict[str, Any], keep: str, csv: bool) -> None:
     from podsim.analysis.export import csv_text, write_results
     from podsim.core.files import write_folder
     from podsim.core.jsonsafe import dumps
 
-    write_folder(out_dir, {"results.nc": lambda p: write_results(ds, p, keep=keep),
-                           "results.csv": csv_text(ds, keep=keep), "summary.json": dumps(data)})
+    files: dict[str, Any] = {"results.nc": lambda p: write_results(ds, p, keep=keep),
+                             "summary.json": dumps(data)}
+    if csv:
+        files["results.csv"] = csv_text(ds, keep=keep)
+    write_folder(out_dir, files)
 
 
 #: StudySettings' fields as the options that set them.
