@@ -185,9 +185,9 @@ def summary(ds: xarray.Dataset) -> xarray.Dataset:
     Uses :func:`podsim.analysis.measures.measures` for the peak, dynamic peak, settling time
     and the smallest cushion and magnet gaps, so the file says what ``summary.json`` says.
     NaN means: a settling time the run did not reach, a dynamic part that is undefined (a
-    nonlinear run where the load has no static balance), a gap kind the design has not. After a
-    touchdown (nonlinear run) the samples are NaN and the touching element's smallest gap is the
-    touchdown gap, as in the measures.
+    nonlinear run where the load has no static balance), a gap kind the design does not have.
+    After a touchdown (nonlinear run) the samples are NaN and the touching element's smallest
+    gap is the touchdown gap, as in the measures.
 
     Parameters
     ----------
