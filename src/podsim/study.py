@@ -188,7 +188,8 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     design : str, path, Intent or Design
         Anything :func:`podsim.api.explicit` accepts; an intent is sized.
     out_dir : Path
-        The folder to write (created; other files in it are kept).
+        The results folder: created when missing; an earlier podsim results folder is replaced
+        whole; a non-empty folder podsim did not write is refused.
     settings : StudySettings
         What to run.
     progress : callable, optional
@@ -204,10 +205,19 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     ArgumentError
         When ``settings`` is not a StudySettings.
     DesignError
-        For a design that is invalid or cannot levitate, or an ``out_dir`` that is not a
-        folder or cannot be written (nothing is written then).
+        For a design that is invalid or cannot levitate (nothing is written then).
     SolverError
         When the equilibrium or a time solution fails.
+
+    Examples
+    --------
+    >>> import podsim
+    >>> from podsim.study import StudySettings
+    >>> quick = StudySettings(profiles=("constant",), directions=("braking",),
+    ...                       skip=frozenset({"nonlinear", "verification", "figures"}))
+    >>> summary = podsim.run_study("industrial-pod", "study-out", quick)
+    >>> [m.name for m in summary.maneuvers]
+    ['braking-constant']
     """
     from podsim.analysis import maneuvers
     from podsim.analysis.claims import check

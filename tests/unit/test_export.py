@@ -26,7 +26,7 @@ from podsim.analysis.export import (
     estimate_bytes,
     write_results,
 )
-from podsim.analysis.measures import key, measures
+from podsim.analysis.measures import measures
 from podsim.analysis.timeresponse import simulate
 from podsim.api import solve_equilibrium
 from podsim.core.errors import ArgumentError
@@ -128,17 +128,16 @@ def test_summary_holds_the_measures_and_no_traces(runs: dict[str, xr.Dataset],
         for name, ds in runs.items():
             run = back.sel(maneuver=name)
             found = measures(ds)
-            for i, (dof, unit) in enumerate(zip(ds["dof"].values, ds["dof_unit"].values,
-                                                strict=True)):
-                k = key(str(dof), str(unit))
-                assert float(run["peak"][i]) == found["peak"][k]
-                settle = found["settling_time_s"][k]
+            for i, dof in enumerate(ds["dof"].values):
+                k = str(dof)
+                assert float(run["peak"][i]) == found.peak[k]
+                settle = found.settling_time[k]
                 got = float(run["settling_time"][i])
                 assert got == settle if settle is not None else math.isnan(got)
-            for var, want in (("min_cushion_gap", found["min_cushion_gap_m"]),
-                              ("min_magnet_gap", found["min_magnet_gap_m"])):
+            for var, want in (("min_cushion_gap", found.min_cushion_gap),
+                              ("min_magnet_gap", found.min_magnet_gap)):
                 assert float(run[var]) == want
-            assert bool(run["touchdown"]) == found["touchdown"]
+            assert bool(run["touchdown"]) == found.touchdown
             gap = ds["gap"].values
             ran = ~np.isnan(gap[:, 0])
             assert float(run["start_gap"][3]) == gap[0, 3]
@@ -224,7 +223,7 @@ def test_csv_follows_keep(runs: dict[str, xr.Dataset]) -> None:
     rows = list(csv.DictReader(io.StringIO(csv_text(ds, keep="summary"))))
     peak = {r["item"]: r for r in rows if r["quantity"] == "peak"}
     assert peak["body_pitch"]["unit"] == "rad"
-    assert float(peak["body_heave"]["value"]) == measures(ds)["peak"]["body_heave_m"]
+    assert float(peak["body_heave"]["value"]) == measures(ds).peak["body_heave"]
     assert next(r for r in rows if r["item"] == "solver")["value"] == "exact"
 
 

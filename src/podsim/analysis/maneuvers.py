@@ -189,13 +189,64 @@ def _check_common(mean: float, duration: float) -> None:
 
 def cruise(duration: float, braking: bool = False) -> Profile:
     """a = 0 throughout (MODEL.md §9): from equilibrium nothing should move (claim 4).
-    ``braking`` only labels it (the two directions are the same run)."""
+
+    Parameters
+    ----------
+    duration : float
+        The maneuver's length T [s], > 0.
+    braking : bool
+        Only labels the profile (the two directions are the same run).
+
+    Returns
+    -------
+    Profile
+        Of kind ``"cruise"``.
+
+    Raises
+    ------
+    DesignError
+        For a duration that is not a finite positive time.
+
+    Examples
+    --------
+    >>> from podsim import maneuvers
+    >>> p = maneuvers.cruise(10.0)
+    >>> p.name, float(p.accel(5.0))
+    ('accelerating-cruise', 0.0)
+    """
     _check_common(0.0, duration)
     return _profile("cruise", [0.0, duration], [0.0, 0.0], [0.0, 0.0], duration, braking)
 
 
 def constant(mean: float, duration: float, braking: bool = False) -> Profile:
-    """a = a_mean for t in [0, T), 0 otherwise: a step on and a step off."""
+    """a = a_mean for t in [0, T), 0 otherwise: a step on and a step off (MODEL.md §9).
+
+    Parameters
+    ----------
+    mean : float
+        Mean acceleration a_mean [m/s^2], >= 0 (the direction is ``braking``'s).
+    duration : float
+        The maneuver's length T [s], > 0.
+    braking : bool
+        Brake: the same profile with a <= 0.
+
+    Returns
+    -------
+    Profile
+        Of kind ``"constant"``.
+
+    Raises
+    ------
+    DesignError
+        For a negative or non-finite mean or a duration that is not a finite positive time.
+
+    Examples
+    --------
+    >>> from podsim import maneuvers
+    >>> p = maneuvers.constant(4.903325, 10.0, braking=True)
+    >>> float(p.accel(2.0)), float(p.accel(11.0)), round(p.mean, 6)
+    (-4.903325, 0.0, -4.903325)
+    """
     _check_common(mean, duration)
     return _profile("constant", [0.0, duration], [0.0, mean], [mean, 0.0], duration, braking)
 
@@ -206,6 +257,34 @@ def linear(mean: float, duration: float, start: float | None = None,
 
     The default a0 = 2 a_mean falls to 0 at T (MODEL.md §9): for a 0.5 g mean the peak is 1 g,
     Hyperloop Alpha's propulsion limit. The profile jumps to a0 at t = 0.
+
+    Parameters
+    ----------
+    mean : float
+        Mean acceleration a_mean [m/s^2], >= 0.
+    duration : float
+        The maneuver's length T [s], > 0.
+    start : float, optional
+        a0 [m/s^2], in [0, 2 a_mean] so that a(T) >= 0; default 2 a_mean.
+    braking : bool
+        Brake: the same profile with a <= 0.
+
+    Returns
+    -------
+    Profile
+        Of kind ``"linear"``.
+
+    Raises
+    ------
+    DesignError
+        For a bad mean, duration or start.
+
+    Examples
+    --------
+    >>> from podsim import maneuvers
+    >>> p = maneuvers.linear(4.903325, 10.0)
+    >>> round(float(p.accel(0.0)), 5), round(float(p.accel(5.0)), 6), round(p.mean, 6)
+    (9.80665, 4.903325, 4.903325)
     """
     _check_common(mean, duration)
     a0 = 2.0 * mean if start is None else float(start)
@@ -223,8 +302,36 @@ def scurve(mean: float, duration: float, jerk: float = DEFAULT_JERK,
 
     The mean over [0, T] is a_p (T - t_j) / T with t_j = a_p / J, so
     a_p = (J T - sqrt(J^2 T^2 - 4 J a_mean T)) / 2, which needs J >= 4 a_mean / T (then the
-    profile is a triangle). Ride-comfort texts limit jerk rather than only acceleration
-    (comfort.md); the default J is :data:`DEFAULT_JERK`.
+    profile is a triangle). Ride-comfort standards limit jerk rather than only acceleration
+    (EN 12299); the default J is :data:`DEFAULT_JERK`.
+
+    Parameters
+    ----------
+    mean : float
+        Mean acceleration a_mean [m/s^2], >= 0.
+    duration : float
+        The maneuver's length T [s], > 0.
+    jerk : float
+        Jerk limit J [m/s^3], at least 4 a_mean / T.
+    braking : bool
+        Brake: the same profile with a <= 0.
+
+    Returns
+    -------
+    Profile
+        Of kind ``"scurve"``; its settings hold the plateau a_p.
+
+    Raises
+    ------
+    DesignError
+        For a bad mean or duration, or a jerk too low for the mean.
+
+    Examples
+    --------
+    >>> from podsim import maneuvers
+    >>> p = maneuvers.scurve(4.903325, 10.0, jerk=2.5)
+    >>> round(p.peak, 4), round(p.jerk, 9), round(p.mean, 6)
+    (6.6977, 2.5, 4.903325)
     """
     _check_common(mean, duration)
     _check("jerk", jerk, "must be a finite jerk > 0 m/s^3", math.isfinite(jerk) and jerk > 0.0)
@@ -304,6 +411,16 @@ def table(path: Path | str, braking: bool = False) -> Profile:
     ArgumentError
         For a file that cannot be read, a header without units, and rows that are not two
         finite numbers with non-decreasing times from 0 on; the line is named.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from podsim import maneuvers
+    >>> rows = ["time [s], accel [g]", "0, 0", "1, 0.2", "3, 0.2", "4, 0"]
+    >>> _ = Path("brake.csv").write_text(chr(10).join(rows))
+    >>> p = maneuvers.table("brake.csv", braking=True)
+    >>> p.duration, round(float(p.accel(2.0)), 6)
+    (4.0, -1.96133)
     """
     where = str(path)
     try:
@@ -368,7 +485,38 @@ STANDARD: dict[str, Any] = {
 
 def standard(kind: str, mean: float, duration: float, braking: bool = False,
              jerk: float = DEFAULT_JERK) -> Profile:
-    """The named profile of MODEL.md §9 (``kind`` a key of :data:`STANDARD`)."""
+    """The named profile of MODEL.md §9 (``kind`` a key of :data:`STANDARD`).
+
+    Parameters
+    ----------
+    kind : {"cruise", "constant", "linear", "scurve"}
+        Which profile.
+    mean : float
+        Mean acceleration a_mean [m/s^2], >= 0.
+    duration : float
+        The maneuver's length T [s], > 0.
+    braking : bool
+        Brake: the same profile with a <= 0.
+    jerk : float
+        The S-curve's jerk limit [m/s^3] (the other profiles do not use it).
+
+    Returns
+    -------
+    Profile
+
+    Raises
+    ------
+    ArgumentError
+        For an unknown ``kind``.
+    DesignError
+        For a bad mean, duration or jerk.
+
+    Examples
+    --------
+    >>> from podsim import maneuvers
+    >>> [maneuvers.standard(k, 4.903325, 10.0).name for k in ("constant", "scurve")]
+    ['accelerating-constant', 'accelerating-scurve']
+    """
     try:
         builder = STANDARD[kind]
     except KeyError:

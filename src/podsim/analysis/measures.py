@@ -85,6 +85,16 @@ def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR) -> RunMe
     Returns
     -------
     RunMeasures
+        Per DOF its peak, dynamic peak, peak time and settling time; per run the smallest
+        cushion and magnet gaps and whether (and where) a gap closed.
+
+    Examples
+    --------
+    >>> import podsim
+    >>> run = podsim.simulate("industrial-pod", podsim.maneuvers.cruise(1.0), dt=0.01)
+    >>> found = podsim.measures(run)
+    >>> found.touchdown, found.peak["body_heave"]
+    (False, 0.0)
     """
     t = ds["time"].values
     dofs = [str(d) for d in ds["dof"].values]

@@ -154,10 +154,19 @@ def save(obj: Design | Intent, path: str | os.PathLike[str], option: str = "path
     -------
     Path
 
+        The file written.
+
     Raises
     ------
     ArgumentError
         When the file cannot be written.
+
+    Examples
+    --------
+    >>> import podsim
+    >>> path = podsim.save(podsim.size("industrial-pod"), "pod.toml")
+    >>> podsim.load(path).kind
+    'design'
     """
     return write_file(path, dumps(obj), option)
 
