@@ -1,4 +1,4 @@
-"""Steady compressible Reynolds equation over a pad planform (cushion.md A2, A4; issue 6).
+"""Steady compressible Reynolds equation over a pad planform (cushion.md A2, A4).
 
 Physics (isothermal ideal gas, uniform gap h, no sliding, first-order slip optional)::
 

@@ -1,4 +1,4 @@
-"""Pad planforms of equal area for the cushion shape study (issue 6; cushion.md A4).
+"""Pad planforms of equal area for the cushion shape study (cushion.md A4).
 
 Every shape is centred on its centroid (the feed point) at the origin, long axis along x. SI
 units (m, m^2). Each shape gives its area, perimeter, inner radius (distance from the centroid to

@@ -1,4 +1,4 @@
-"""Independent verification of the vibration models (issue 5; the paper's Table 2 check).
+"""Independent verification of the vibration models (the paper's Table 2 check).
 
 Two engines nobody here wrote rebuild the 3-DOF and 7-DOF views of a design from its geometry,
 masses and linearised elements, without podsim's assembly (:mod:`podsim.models`):

@@ -164,7 +164,7 @@ def verify(design: Design | Equilibrium, view: str = "3dof", *, static_loads: bo
     -------
     Verification
         The per-mode table, the matrix differences, MuJoCo's view of the trim, the time
-        response agreement, the issue's checks, versions and settings (``to_dict()`` is
+        response agreement, the targets' checks, versions and settings (``to_dict()`` is
         JSON-safe).
 
     Raises

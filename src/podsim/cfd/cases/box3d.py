@@ -1,4 +1,4 @@
-"""3-D OpenFOAM case of a centrally fed square thin film on one eighth of the pad (issue 6).
+"""3-D OpenFOAM case of a centrally fed square thin film on one eighth of the pad.
 
 The square pad (side a, centred, recess radius r0 held at stagnation p_s) has the symmetry of
 the square (8 mirror images), so one eighth ``0 <= y <= x <= a/2``, ``0 <= z <= h`` is solved,
