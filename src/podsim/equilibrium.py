@@ -42,7 +42,7 @@ class CushionResult(Result):
     the state of its air flow."""
 
     kind: ElementKind = field(default=ElementKind.CUSHION, init=False,
-                              metadata={"doc": "the element kind"})
+                              metadata=note("the element kind"))
     name: str = field(metadata=note("the cushion's name in the design"))
     pad: str = field(metadata=note("the pad type it uses (a key of the design's pads)"))
     x: float = field(metadata=quantity("m", f"position {_X}"))
@@ -74,7 +74,7 @@ class ArrayResult(Result):
     """
 
     kind: ElementKind = field(default=ElementKind.MAGNET, init=False,
-                              metadata={"doc": "the element kind"})
+                              metadata=note("the element kind"))
     name: str = field(metadata=note("the array's name in the design"))
     module: str = field(metadata=note("the magnet module it belongs to"))
     x: float = field(metadata=quantity("m", f"position of its module's attachment {_X}"))
