@@ -16,19 +16,21 @@ import numpy as np
 import pytest
 
 from podsim.analysis.modal import modes
+from podsim.core.kinds import ElementKind
 from podsim.design import Design
 from podsim.equilibrium import solve
-from podsim.models.kinematics import Z_AXIS, Dof, Element, RigidBody
+from podsim.models.kinematics import Z_AXIS, Dof, RigidBody, SpringDamper
 from podsim.models.linear import assemble
 from podsim.models.views import build
 
+CUSHION = ElementKind.CUSHION
 RTOL = 1e-12
 
 
 def test_single_dof_matches_the_closed_form() -> None:
     m, k, c = 500.0, 2e5, 1500.0
     model = assemble("t", [RigidBody("b", m, np.zeros(3))], [Dof("z", "b", "z")],
-                     [Element("s", "cushion", "b", np.zeros(3), Z_AXIS, k, c)], [], 0, {})
+                     [SpringDamper("s", CUSHION, "b", np.zeros(3), Z_AXIS, k, c)], [], 0, {})
     md = modes(model).modes[0]
     w = math.sqrt(k / m)
     zeta = c / (2 * math.sqrt(k * m))
@@ -49,10 +51,10 @@ def test_rayleigh_damped_two_dof_body_matches_the_closed_form() -> None:
     body = RigidBody("b", m, np.zeros(3), np.diag([300.0, iyy, 2600.0]))
     dofs = [Dof("heave", "b", "z"), Dof("pitch", "b", "ry")]
     r = math.sqrt(iyy / m)
-    els = [Element("front", "cushion", "b", np.array([a, 0.0, 0.0]), Z_AXIS, k1, beta * k1),
-           Element("rear", "cushion", "b", np.array([-b, 0.0, 0.0]), Z_AXIS, k2, beta * k2),
-           Element("d1", "cushion", "b", np.array([r, 0.0, 0.0]), Z_AXIS, 0.0, alpha * m / 2),
-           Element("d2", "cushion", "b", np.array([-r, 0.0, 0.0]), Z_AXIS, 0.0, alpha * m / 2)]
+    els = [SpringDamper("front", CUSHION, "b", np.array([a, 0.0, 0.0]), Z_AXIS, k1, beta * k1),
+           SpringDamper("rear", CUSHION, "b", np.array([-b, 0.0, 0.0]), Z_AXIS, k2, beta * k2),
+           SpringDamper("d1", CUSHION, "b", np.array([r, 0.0, 0.0]), Z_AXIS, 0.0, alpha * m / 2),
+           SpringDamper("d2", CUSHION, "b", np.array([-r, 0.0, 0.0]), Z_AXIS, 0.0, alpha * m / 2)]
     model = assemble("t", [body], dofs, els, [], 0, {})
     np.testing.assert_allclose(model.C, alpha * model.M + beta * model.K, rtol=1e-13,
                                atol=1e-12 * np.abs(model.C).max())

@@ -29,6 +29,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from podsim.core.kinds import ElementKind
+
 FREEDOMS = ("x", "y", "z", "rx", "ry", "rz")
 #: Unit of each freedom, for labels.
 FREEDOM_UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
@@ -79,7 +81,7 @@ class SpringDamper:
     """
 
     name: str
-    kind: str  # "cushion" | "eds" | "magnet" | "link-vertical" | "link-longitudinal" | "drive"
+    kind: ElementKind  # what the spring-damper stands for
     body_a: str
     point_a: np.ndarray
     direction: np.ndarray

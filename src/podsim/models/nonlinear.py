@@ -45,6 +45,7 @@ import numpy as np
 from podsim.assembly.elements import CushionElement, MagnetElement
 from podsim.assembly.statics import array_static
 from podsim.core.errors import ArgumentError, Problem, SolverError
+from podsim.core.kinds import ElementKind
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
@@ -248,9 +249,9 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         i = by_name.get(m.name)
         if i is None:
             continue
-        if lin.elements[i].kind == "eds":
+        if lin.elements[i].kind == ElementKind.EDS:
             arrays.append((i, m, 0.0))
-        elif lin.elements[i].kind == "magnet":
+        elif lin.elements[i].kind == ElementKind.MAGNET:
             chains.append((i, m, float(parts.row(m.x, m.y) @ q_eq)))
         else:
             raise ArgumentError(Problem("model", view, f"element {m.name} is of kind "

@@ -8,13 +8,16 @@ from __future__ import annotations
 
 from collections import Counter
 
+from podsim.core.kinds import ElementKind
 from podsim.models.linear import LinearModel
 from podsim.models.views import VIEWS
 
 #: Element kinds in words, plural.
-_KIND_WORDS = {"cushion": "cushions", "eds": "EDS arrays", "magnet": "magnet arrays on links",
-               "link-vertical": "vertical links", "link-longitudinal": "longitudinal links",
-               "drive": "drive links"}
+_KIND_WORDS = {ElementKind.CUSHION: "cushions", ElementKind.EDS: "EDS arrays",
+               ElementKind.MAGNET: "magnet arrays on links",
+               ElementKind.LINK_VERTICAL: "vertical links",
+               ElementKind.LINK_LONGITUDINAL: "longitudinal links",
+               ElementKind.DRIVE: "drive links"}
 
 
 def _freedoms(model: LinearModel) -> str:
@@ -47,9 +50,9 @@ def scope(model: LinearModel) -> str:
     kinds = Counter(el.kind for el in model.elements)
     elements = ", ".join(f"{n} {_KIND_WORDS.get(k, k)}" for k, n in kinds.items())
     missing = []
-    if not kinds["cushion"]:
+    if not kinds[ElementKind.CUSHION]:
         missing.append("no cushions")
-    if not kinds["eds"] and not kinds["magnet"]:
+    if not kinds[ElementKind.EDS] and not kinds[ElementKind.MAGNET]:
         missing.append("no magnets")
     if not any(d.freedom == "x" for d in model.dofs):
         missing.append("no longitudinal freedoms")

@@ -21,6 +21,7 @@ import numpy as np
 from podsim.assembly.massprops import point_inertia
 from podsim.core.constants import G0
 from podsim.core.errors import ArgumentError, DesignError, Problem
+from podsim.core.kinds import ElementKind
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
@@ -75,15 +76,15 @@ def _time_constants(eq: Equilibrium) -> dict[str, float]:
     """The slowest internal lag each element kind's quasi-static law neglects, keyed by element
     kind: the cushion pressure time constant and the EDS circuit's L/R = 1/(k v_t) (MODEL.md §4)
     for both the bare EDS element and the link-and-magnet chain."""
-    out = {}
+    out: dict[str, float] = {}
     taus = [t for c in eq.cushions if (t := c.indicators.get("pressure_time_constant")) is not None]
     taus = [t for t in taus if t is not None]
     if taus:
-        out["cushion"] = float(max(taus))
+        out[ElementKind.CUSHION] = float(max(taus))
     lrs = [el.array.wavelength / (2 * np.pi * r.transition_speed)
            for el, r in zip(eq.parts.magnets, eq.magnets, strict=True)]
     if lrs:
-        out["eds"] = out["magnet"] = float(max(lrs))
+        out[ElementKind.EDS] = out[ElementKind.MAGNET] = float(max(lrs))
     return out
 
 
@@ -97,7 +98,7 @@ def placed(eq: Equilibrium, point: np.ndarray) -> np.ndarray:
 
 def _cushions(eq: Equilibrium, body: str) -> list[SpringDamper]:
     cg = eq.parts.mass.cg
-    return [SpringDamper(c.name, "cushion", body,
+    return [SpringDamper(c.name, ElementKind.CUSHION, body,
                          placed(eq, np.array([c.x + cg[0], c.y + cg[1], 0.0])),
                          Z_AXIS, c.stiffness, c.damping, preload=c.force, gap=c.gap)
             for c in eq.cushions]
@@ -163,8 +164,8 @@ def three_dof(eq: Equilibrium, geometric: bool) -> LinearModel:
         km, cm, kl, cl = res.stiffness, res.damping, el.link_stiffness, el.link_damping
         ks = km * kl / (km + kl)
         cs = ks**2 * (cl / kl**2 + cm / km**2)
-        elements.append(SpringDamper(el.name, "magnet", "pod", _array_point(eq, i), Z_AXIS, ks,
-                                     cs, preload=res.force, gap=res.gap,
+        elements.append(SpringDamper(el.name, ElementKind.MAGNET, "pod", _array_point(eq, i),
+                                     Z_AXIS, ks, cs, preload=res.force, gap=res.gap,
                                      gap_gain=kl / (km + kl)))
     loads = _drive_loads(eq, {m.name: "pod" for m in eq.design.modules})
     return assemble("3dof", [pod], dofs, elements, loads, 0, _operating_point(eq), geometric)
@@ -186,18 +187,19 @@ def _half_vehicle(eq: Equilibrium, geometric: bool, longitudinal: bool, cushions
                 dofs[2], Dof("rear_surge", rear, "x"), dofs[3]]
     elements = _cushions(eq, "body") if cushions else []
     for i, (el, res) in enumerate(zip(eq.parts.magnets, eq.magnets, strict=True)):
-        elements.append(SpringDamper(el.name, "eds", el.module, _array_point(eq, i), Z_AXIS,
-                                     res.stiffness, res.damping, preload=res.force,
+        elements.append(SpringDamper(el.name, ElementKind.EDS, el.module, _array_point(eq, i),
+                                     Z_AXIS, res.stiffness, res.damping, preload=res.force,
                                      gap=res.gap))
     for n in (front, rear):
         lk = mods[n].links
         link_force = sum(r.force for e, r in zip(eq.parts.magnets, eq.magnets, strict=True)
                          if e.module == n) - mods[n].mass * G0
-        elements.append(SpringDamper(f"{n}-link-vertical", "link-vertical", "body", pts[n],
-                                     Z_AXIS, lk.vertical_stiffness, lk.vertical_damping, n,
+        elements.append(SpringDamper(f"{n}-link-vertical", ElementKind.LINK_VERTICAL, "body",
+                                     pts[n], Z_AXIS, lk.vertical_stiffness, lk.vertical_damping, n,
                                      pts[n], preload=link_force))
         if longitudinal:
-            elements.append(SpringDamper(f"{n}-link-longitudinal", "link-longitudinal", "body",
+            elements.append(SpringDamper(f"{n}-link-longitudinal", ElementKind.LINK_LONGITUDINAL,
+                                         "body",
                                          pts[n], X_AXIS, lk.longitudinal_stiffness,
                                          lk.longitudinal_damping, n, pts[n]))
     drive = eq.design.drive
@@ -206,7 +208,7 @@ def _half_vehicle(eq: Equilibrium, geometric: bool, longitudinal: bool, cushions
     if longitudinal and drive is not None and drive.mode == "coupled":
         assert drive.stiffness is not None and drive.damping is not None
         for n, s in _shares(eq).items():
-            elements.append(SpringDamper(f"{n}-drive", "drive", n, pts[n], X_AXIS,
+            elements.append(SpringDamper(f"{n}-drive", ElementKind.DRIVE, n, pts[n], X_AXIS,
                                          s * drive.stiffness, s * drive.damping))
     elif longitudinal:
         loads = _drive_loads(eq, {front: front, rear: rear})

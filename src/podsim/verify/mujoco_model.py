@@ -51,6 +51,7 @@ import numpy as np
 from podsim.core import linalg
 from podsim.core.constants import G0
 from podsim.core.errors import MissingDependency
+from podsim.core.kinds import ElementKind
 from podsim.verify.pod import BODY, BodySpec, ElementSpec, PodDescription
 
 #: [kg m^2] inertia of the modules' point masses in the 7-DOF model (slide joints only: unused).
@@ -307,7 +308,8 @@ def _pose(desc: PodDescription, mujoco: Any, model: Any, data: Any) -> np.ndarra
         if d.body == BODY:
             continue
         # A module follows its link attachment on the body.
-        el = next(e for e in desc.elements if e.kind == "link-vertical" and e.body_b == d.body)
+        el = next(e for e in desc.elements
+                  if e.kind == ElementKind.LINK_VERTICAL and e.body_b == d.body)
         moved = data.site_xpos[model.site(f"{el.name}:a").id] - desc.body(d.body).cg
         qpos[adr[d.label]] = moved[0] if d.freedom == "x" else moved[2]
     return qpos

@@ -12,6 +12,7 @@ import numpy as np
 from podsim.assembly.massprops import body_inertia
 from podsim.core.constants import G0
 from podsim.core.errors import DesignError, Problem
+from podsim.core.kinds import ElementKind
 from podsim.design.io import design_hash
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
@@ -55,7 +56,7 @@ class ElementSpec:
     [N/m], damping [N s/m], preload: the static force on body A along ``direction`` [N]."""
 
     name: str
-    kind: str
+    kind: ElementKind
     body_a: str
     point_a: np.ndarray
     direction: np.ndarray
@@ -206,15 +207,16 @@ def _half_vehicle(eq: Equilibrium, bodies: list[BodySpec], cushions: list[Elemen
     front, rear = _front_rear(eq)
     elements = list(cushions)
     for name, module, point, force, k_m, c_m in magnets:
-        elements.append(ElementSpec(name, "eds", module, point, _Z, k_m, c_m, force))
+        elements.append(ElementSpec(name, ElementKind.EDS, module, point, _Z, k_m, c_m, force))
     for m in (next(x for x in design.modules if x.name == n) for n in (front, rear)):
         p = mod_points[m.name]
         eds = sum(force for _, module, _, force, _, _ in magnets if module == m.name)
         lk = m.links
-        elements.append(ElementSpec(f"{m.name}-link-vertical", "link-vertical", BODY, p, _Z,
-                                    lk.vertical_stiffness, lk.vertical_damping,
+        elements.append(ElementSpec(f"{m.name}-link-vertical", ElementKind.LINK_VERTICAL, BODY, p,
+                                    _Z, lk.vertical_stiffness, lk.vertical_damping,
                                     eds - m.mass * G0, m.name, p))
-        elements.append(ElementSpec(f"{m.name}-link-longitudinal", "link-longitudinal", BODY,
+        elements.append(ElementSpec(f"{m.name}-link-longitudinal", ElementKind.LINK_LONGITUDINAL,
+                                    BODY,
                                     p, _X, lk.longitudinal_stiffness,
                                     lk.longitudinal_damping, 0.0, m.name, p))
     drive = design.drive
@@ -222,8 +224,8 @@ def _half_vehicle(eq: Equilibrium, bodies: list[BodySpec], cushions: list[Elemen
     if drive is not None and drive.mode == "coupled":
         assert drive.stiffness is not None and drive.damping is not None
         for name, share in shares.items():
-            elements.append(ElementSpec(f"{name}-drive", "drive", name, mod_points[name], _X,
-                                        share * drive.stiffness, share * drive.damping, 0.0))
+            elements.append(ElementSpec(f"{name}-drive", ElementKind.DRIVE, name, mod_points[name],
+                                        _X, share * drive.stiffness, share * drive.damping, 0.0))
         rigid, applied = 0, inertial
     dofs = [DofSpec("body_surge", BODY, "x"), DofSpec("body_heave", BODY, "z"),
             DofSpec("body_pitch", BODY, "ry")]
@@ -241,8 +243,9 @@ def _cushion_elements(eq: Equilibrium) -> list[ElementSpec]:
     out = []
     for res in eq.cushions:
         c = by_name[res.name]
-        out.append(ElementSpec(f"cushion-{c.name}", "cushion", BODY, np.array([c.x, c.y, 0.0]),
-                               _Z, res.stiffness, res.damping, res.force))
+        out.append(ElementSpec(f"cushion-{c.name}", ElementKind.CUSHION, BODY,
+                               np.array([c.x, c.y, 0.0]), _Z, res.stiffness, res.damping,
+                               res.force))
     return out
 
 
@@ -267,7 +270,7 @@ def _chain(row: tuple[str, str, np.ndarray, float, float, float], design: Design
     n = sum(1 for g in design.magnets if g.module == module)
     k_s, c_s = series_chain(k_m, c_m, mod.links.vertical_stiffness / n,
                             mod.links.vertical_damping / n)
-    return ElementSpec(name, "magnet", module, point, _Z, k_s, c_s, force)
+    return ElementSpec(name, ElementKind.MAGNET, module, point, _Z, k_s, c_s, force)
 
 
 def _front_rear(eq: Equilibrium) -> tuple[str, str]:
