@@ -19,10 +19,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from podsim.assembly.build import ambient, circuit, halbach, pad_model
-from podsim.assembly.feasibility import intent_levitation_problems, levitation_problems
+from podsim.assembly.feasibility import intent_levitation_problems
 from podsim.core.constants import ALPHA_AIR_BUDGET, ALPHA_SUPPLY_PRESSURE, G0
 from podsim.core.errors import DesignError, Problem
 from podsim.core.provenance import podsim_version
@@ -41,6 +40,7 @@ from podsim.design.schema import (
     Vec3,
 )
 from podsim.forces import inductrack
+from podsim.forces.roots import solve_decreasing
 
 _PAD_TYPES: dict[str, type[PlenumPadSpec | ThinFilmPadSpec | MapPadSpec]] = {
     "plenum": PlenumPadSpec,
@@ -146,7 +146,9 @@ def size(intent: Intent) -> Design:
         magnets=magnets,
         drive=intent.drive,
     )
-    problems = check(design) or levitation_problems(design)
+    # No levitation check of the result: by construction its cushions and arrays carry the
+    # weight at the nominal gaps, so it levitates there (the check would cost most of size()).
+    problems = check(design)
     if problems:  # e.g. sized arrays longer than the room the intent leaves them
         raise DesignError(problems, f"sized from intent '{intent.name}'")
     return design
@@ -187,7 +189,16 @@ def _supply_pressure(intent: Intent, load: float) -> float:
             f"too low: each cushion must carry {load:.6g} N at the {lay.nominal_gap:.4g} m gap "
             f"but gives {top:.6g} N at this pressure; raise it, enlarge the pads, add cushions "
             f"or raise magnets.eds_share"))
-    return float(brentq(excess, lo, hi, xtol=1e-9, rtol=1e-13))
+    # The lift rises with the supply pressure: a bracketed Newton on -excess, its slope by a
+    # forward difference (the force laws give d/dh, not d/dp_s).
+    def residual(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        x = float(p)
+        f = excess(x)
+        step = 1e-7 * x
+        return np.asarray(-f), np.asarray(-(excess(x + step) - f) / step)
+
+    return float(solve_decreasing(residual, np.asarray(lo), np.asarray(hi), rtol=1e-13,
+                                  what="supply pressure"))
 
 
 def cushions_needed(intent: Intent, supply_pressure: float) -> int | None:

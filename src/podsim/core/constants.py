@@ -1,16 +1,16 @@
 """Physical constants and fixed reference values in SI units.
 
-Taken from :mod:`scipy.constants` where it has them (CODATA values); air properties are the
-standard-atmosphere values used throughout MODEL.md. The Hyperloop Alpha values are the
-published figures a design is compared with (sizing and equilibrium reports), not inputs.
+Written out rather than read from :mod:`scipy.constants` at import (which costs a noticeable
+part of the command line's start-up); a test checks them against scipy's CODATA values. Air
+properties are the standard-atmosphere values used throughout MODEL.md. The Hyperloop Alpha
+values are the published figures a design is compared with (sizing and equilibrium reports),
+not inputs.
 """
 
-from scipy import constants as _sc
-
 #: Standard gravity [m/s^2] (CGPM 1901, exact).
-G0: float = _sc.g
-#: Vacuum permeability [H/m] (CODATA).
-MU0: float = _sc.mu_0
+G0: float = 9.80665
+#: Vacuum permeability [H/m] (CODATA 2022, as scipy.constants.mu_0).
+MU0: float = 1.25663706127e-06
 #: Specific gas constant of dry air [J/(kg K)] (MODEL.md §3a).
 R_AIR: float = 287.05
 #: Ratio of specific heats of air [-].

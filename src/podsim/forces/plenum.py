@@ -12,7 +12,6 @@ from numpy.typing import ArrayLike, NDArray
 
 from podsim.core import checks
 from podsim.core.constants import GAMMA_AIR, R_AIR
-from podsim.forces._roots import solve_decreasing
 from podsim.forces.cushion_state import (
     _X_CRIT,
     ComplexArray,
@@ -22,6 +21,7 @@ from podsim.forces.cushion_state import (
     _inputs,
 )
 from podsim.forces.gas import Ambient, _orifice
+from podsim.forces.roots import solve_decreasing
 
 
 @dataclass(frozen=True)

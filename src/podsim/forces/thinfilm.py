@@ -13,7 +13,6 @@ from numpy.typing import ArrayLike
 
 from podsim.core import checks
 from podsim.core.constants import GAMMA_AIR, R_AIR
-from podsim.forces._roots import solve_decreasing
 from podsim.forces.cushion_state import (
     _X_CRIT,
     GAP_RANGE,
@@ -24,6 +23,7 @@ from podsim.forces.cushion_state import (
     _inputs,
 )
 from podsim.forces.gas import Ambient, _orifice
+from podsim.forces.roots import solve_decreasing
 
 RestrictorKind = Literal["orifice", "inherent", "capillary", "none"]
 #: (pad, p_s, p_r, h, ambient) -> (mdot, d mdot/d p_r, d mdot/d h)

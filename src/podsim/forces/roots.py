@@ -1,4 +1,4 @@
-"""Vectorised bracketed root finder for monotone residuals (private to podsim.forces).
+"""Vectorised bracketed root finder for monotone residuals (the force laws and the statics).
 
 The cushion mass balances are monotone in their unknown pressure with the root bracketed by
 physics (for example the cavity pressure lies between the tube and the supply pressure), so a
