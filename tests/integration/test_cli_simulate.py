@@ -106,9 +106,9 @@ def test_bare_numbers_are_si() -> None:
                  "--speed", "100", "--dt", "0.01", "--json")
     assert res.returncode == 0, res.stderr
     e = json.loads(res.stdout)["maneuver"]
-    assert e["mean_accel_m_s2"] == pytest.approx(4.9) and e["duration_s"] == 10.0
+    assert e["mean_accel"] == pytest.approx(4.9) and e["duration"] == 10.0
     eq = json.loads(podsim("equilibrium", "--speed", "100", "--json").stdout)
-    assert eq["speed_m_s"] == 100.0
+    assert eq["speed"] == 100.0
 
 
 @pytest.mark.parametrize(("args", "warning"), [
@@ -126,7 +126,7 @@ def test_ignored_or_overridden_options_say_so(args: list[str], warning: str) -> 
 def test_last_set_wins() -> None:
     res = podsim("equilibrium", "--json", "--set", "operating.speed=50",
                  "--set", "operating.speed=60")
-    assert res.returncode == 0 and json.loads(res.stdout)["speed_m_s"] == 60.0
+    assert res.returncode == 0 and json.loads(res.stdout)["speed"] == 60.0
 
 
 def test_csv_without_a_unit_header_is_rejected(tmp_path: Path) -> None:
