@@ -195,14 +195,35 @@ SMALL = StudySettings(profiles=("cruise", "constant"), directions=("braking",),
                       skip=frozenset({"figures"}))
 
 
+def _same(a: Any, b: Any, path: str = "") -> list[str]:
+    """Where two summaries differ: text, flags and structure exactly, numbers to 1e-12."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        if a.keys() != b.keys():
+            return [f"{path}: keys {sorted(a)} != {sorted(b)}"]
+        return [d for k in a for d in _same(a[k], b[k], f"{path}.{k}")]
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return [f"{path}: lengths {len(a)} != {len(b)}"]
+        return [d for i, (x, y) in enumerate(zip(a, b, strict=True))
+                for d in _same(x, y, f"{path}[{i}]")]
+    if isinstance(a, float) and isinstance(b, float):
+        return [] if a == pytest.approx(b, rel=1e-12, abs=1e-300) else [f"{path}: {a!r} != {b!r}"]
+    return [] if a == b else [f"{path}: {a!r} != {b!r}"]
+
+
 def test_worker_processes_give_the_same_results(tmp_path: Path) -> None:
     """The nonlinear reruns and the verification in 2 worker processes (each rebuilds the
-    equilibrium from the explicit design) give the same summary, to the bit, as one process."""
+    equilibrium from the explicit design) give the same summary as one process.
+
+    Numbers agree to 1e-12, not always to the bit: run after other tests in one process, the
+    verification's eigen-solutions have differed in their last bits from a fresh worker's
+    (LAPACK's SIMD paths depend on memory alignment). The linear runs, computed in this process
+    both times, give a byte-identical results file."""
     one = run_study("industrial-pod", tmp_path / "one", SMALL)
     two = run_study("industrial-pod", tmp_path / "two",
                     dataclasses.replace(SMALL, jobs=2))
     # Only the setting itself differs.
-    assert dataclasses.replace(two, settings=SMALL).to_dict() == one.to_dict()
+    assert _same(dataclasses.replace(two, settings=SMALL).to_dict(), one.to_dict()) == []
     for name in ("report.md", "results.nc"):
         assert (tmp_path / "one" / name).read_bytes() != b""
     assert ((tmp_path / "one" / "results.nc").read_bytes()
@@ -232,7 +253,7 @@ def test_bad_input_writes_nothing(tmp_path: Path) -> None:
     assert not (tmp_path / "never").exists()
     afile = tmp_path / "afile"
     afile.write_text("keep me", encoding="utf-8")
-    with pytest.raises(DesignError, match="not a folder"):
+    with pytest.raises(ArgumentError, match="not a folder"):  # an argument, not the design
         run_study("industrial-pod", afile, SMALL)
     assert afile.read_text(encoding="utf-8") == "keep me"
     with pytest.raises(ArgumentError, match="settings"):

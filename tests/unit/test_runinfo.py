@@ -8,6 +8,7 @@ import pytest
 from podsim import api
 from podsim.analysis import maneuvers as mv
 from podsim.analysis import runinfo
+from podsim.analysis.simulation import entry
 from podsim.core.errors import ArgumentError
 from podsim.models.linear import LinearModel
 from podsim.models.scope import scope
@@ -57,7 +58,8 @@ def test_bad_times_estimate_nothing(models: dict[str, LinearModel]) -> None:
 
 def test_run_record_carries_provenance(models: dict[str, LinearModel]) -> None:
     profile = mv.constant(1.0, 1.0)
-    data = runinfo.run_record(api.simulate(models["3dof"], profile, dt=0.01), profile)
+    ds = api.simulate(models["3dof"], profile, dt=0.01)
+    data = runinfo.run_record(ds, entry(ds, profile))
     assert data["design"]["name"] == "industrial-pod" and len(data["design"]["sha256"]) == 64
     assert data["podsim_version"] and data["settings"]["solver"] == "exact"
     assert data["maneuver"]["name"] == "accelerating-constant"
