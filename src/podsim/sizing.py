@@ -40,7 +40,7 @@ from podsim.design.schema import (
     Vec3,
 )
 from podsim.forces import inductrack
-from podsim.forces.roots import solve_decreasing
+from podsim.forces.roots import solve_decreasing_scalar
 
 _PAD_TYPES: dict[str, type[PlenumPadSpec | ThinFilmPadSpec | MapPadSpec]] = {
     "plenum": PlenumPadSpec,
@@ -191,14 +191,12 @@ def _supply_pressure(intent: Intent, load: float) -> float:
             f"or raise magnets.eds_share"))
     # The lift rises with the supply pressure: a bracketed Newton on -excess, its slope by a
     # forward difference (the force laws give d/dh, not d/dp_s).
-    def residual(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        x = float(p)
-        f = excess(x)
-        step = 1e-7 * x
-        return np.asarray(-f), np.asarray(-(excess(x + step) - f) / step)
+    def residual(p: float) -> tuple[float, float]:
+        f = excess(p)
+        step = 1e-7 * p
+        return -f, -(excess(p + step) - f) / step
 
-    return float(solve_decreasing(residual, np.asarray(lo), np.asarray(hi), rtol=1e-13,
-                                  what="supply pressure"))
+    return solve_decreasing_scalar(residual, lo, hi, rtol=1e-13, what="supply pressure")
 
 
 def cushions_needed(intent: Intent, supply_pressure: float) -> int | None:

@@ -40,6 +40,7 @@ from typing import TYPE_CHECKING, Any, cast
 import numpy as np
 
 from podsim.core.errors import ArgumentError, MissingDependency, Problem
+from podsim.core.files import write_file
 from podsim.core.jsonsafe import plain
 
 if TYPE_CHECKING:
@@ -456,14 +457,8 @@ def write_results(runs: Mapping[str, xarray.Dataset] | xarray.Dataset, path: Pat
     except ImportError:
         raise MissingDependency("writing results needs the netCDF4 package "
                                 "(pip install netCDF4)") from None
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4", encoding=encoding(ds))
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return write_file(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4", format="NETCDF4",
+                                                     encoding=encoding(ds)))
 
 
 def encoding(ds: xarray.Dataset) -> dict[str, dict[str, Any]]:
@@ -512,14 +507,7 @@ def to_netcdf(ds: xarray.Dataset, path: Path) -> Path:
     Path
         ``path``.
     """
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    try:
-        ds.to_netcdf(tmp, engine="scipy")
-        tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return path
+    return write_file(path, lambda tmp: ds.to_netcdf(tmp, engine="scipy"))
 
 
 #: CSV column of each trace: (name suffix, unit suffix) after the DOF's name and unit.

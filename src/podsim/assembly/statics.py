@@ -18,7 +18,7 @@ from podsim.core.errors import SolverError
 from podsim.forces import inductrack
 from podsim.forces.cushion import CushionState
 from podsim.forces.inductrack import EDSState
-from podsim.forces.roots import solve_decreasing
+from podsim.forces.roots import solve_decreasing_scalar
 
 MIN_GAP = 1e-7  # [m] a gap below this is a touchdown
 
@@ -27,7 +27,8 @@ def array_static(el: MagnetElement, dz: float, speed: float) -> tuple[float, EDS
     """Link deflection e [m] (+ = array pushed up towards the body) and the array's EDS state.
 
     Solves g(e) = F(gap0 + dz + e) - m g0 - k_l e = 0, whose left side falls monotonically in
-    e, by the bracketed safeguarded Newton of :func:`podsim.forces.roots.solve_decreasing`
+    e, by the bracketed safeguarded Newton of
+    :func:`podsim.forces.roots.solve_decreasing_scalar`
     with the exact slope g'(e) = -2 k F - k_l (F ~ exp(-2 k y), MODEL.md §4).
     """
     k2 = 2.0 * 2.0 * np.pi / el.array.wavelength
@@ -35,17 +36,17 @@ def array_static(el: MagnetElement, dz: float, speed: float) -> tuple[float, EDS
     def lift(gap: float) -> float:
         return float(inductrack.lift(el.array, el.circuit, el.length, gap, speed))
 
-    def g(e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        f = lift(float(el.ref_gap + dz + e))
-        return (np.asarray(f - el.mass * G0 - el.link_stiffness * e),
-                np.asarray(-k2 * f - el.link_stiffness))
+    def g(e: float) -> tuple[float, float]:
+        f = lift(el.ref_gap + dz + e)
+        return f - el.mass * G0 - el.link_stiffness * e, -k2 * f - el.link_stiffness
 
     lo = MIN_GAP - (el.ref_gap + dz)
-    if g(np.asarray(lo))[0] <= 0:
+    if g(lo)[0] <= 0:
         raise SolverError(f"magnet array '{el.name}' touches the track (dz = {dz:.4g} m)")
     hi = (lift(el.ref_gap + dz + lo) - el.mass * G0) / el.link_stiffness + 1e-9
-    e = float(solve_decreasing(g, np.asarray(lo), np.asarray(hi), rtol=1e-14,
-                               what=f"link deflection of '{el.name}'"))
+    # Start from the unloaded link (e = 0): g is smooth and convex, Newton needs a few steps.
+    e = solve_decreasing_scalar(g, lo, hi, 0.0, rtol=1e-14,
+                                what=f"link deflection of '{el.name}'")
     gap = el.ref_gap + dz + e
     return e, inductrack.evaluate(el.array, el.circuit, el.length, gap, speed)
 

@@ -10,6 +10,7 @@ arrays of any shape, which a Python loop over scipy's scalar solvers would not.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -97,3 +98,62 @@ def solve_decreasing(
         f"{what}: bracketed Newton did not converge in {maxiter} iterations for "
         f"{int(np.sum(~done))} of {done.size} points"
     )
+
+
+def solve_decreasing_scalar(
+    fun: Callable[[float], tuple[float, float]],
+    lo: float,
+    hi: float,
+    x0: float | None = None,
+    *,
+    rtol: float = 1e-12,
+    maxiter: int = 200,
+    what: str = "root",
+) -> float:
+    """:func:`solve_decreasing` for one unknown, in plain floats (no array overhead per step).
+
+    Parameters
+    ----------
+    fun
+        ``fun(x) -> (f, df/dx)``; ``df/dx`` may be zero or infinite (a bisection step then).
+    lo, hi
+        Bracket with ``f(lo) >= 0 >= f(hi)``.
+    x0
+        Optional start inside the bracket (default: the midpoint).
+    rtol, maxiter, what
+        As for :func:`solve_decreasing`.
+
+    Returns
+    -------
+    float
+        The root, within ``max(rtol (hi - lo), 4 eps max(|lo|, |hi|))``.
+
+    Raises
+    ------
+    SolverError
+        If it has not converged after ``maxiter`` iterations.
+    """
+    eps = float(np.finfo(np.float64).eps)
+    tol = max(rtol * (hi - lo), 4.0 * eps * max(abs(lo), abs(hi)), float(np.finfo(float).tiny))
+    x = 0.5 * (lo + hi) if x0 is None else min(max(float(x0), lo), hi)
+    dx_old = hi - lo
+    for _ in range(maxiter):
+        f, df = fun(x)
+        if f == 0.0:
+            return x
+        if f > 0.0:  # f decreases: the root is above x
+            lo = x
+        else:
+            hi = x
+        step = f / df if df != 0.0 and math.isfinite(df) else math.inf
+        newton = x - step
+        if abs(step) <= tol:  # a Newton step below the tolerance (maybe below one ulp) is done
+            return min(max(newton, lo), hi)
+        if math.isfinite(newton) and lo < newton < hi and abs(2.0 * step) <= abs(dx_old):
+            x_new, dx_old = newton, abs(step)
+        else:
+            x_new, dx_old = 0.5 * (lo + hi), hi - lo
+        if abs(x_new - x) <= tol or hi - lo <= tol:
+            return x_new
+        x = x_new
+    raise SolverError(f"{what}: bracketed Newton did not converge in {maxiter} iterations")
