@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from podsim.analysis.export import TRACES, columns, estimate_bytes
 from podsim.analysis.maneuvers import Profile
 from podsim.analysis.simulation import RunSummary, warnings
 from podsim.analysis.timeresponse import default_dt
@@ -45,8 +46,8 @@ class OutputEstimate:
 
     @property
     def bytes(self) -> int:
-        """samples x signals x 8 bytes [B]."""
-        return self.samples * self.signals * 8
+        """samples x signals x 8 bytes [B] (:func:`podsim.analysis.export.estimate_bytes`)."""
+        return estimate_bytes(self.samples, self.signals)
 
     def __str__(self) -> str:
         return (f"{self.samples:,} samples ({self.t_end:g} s at {self.dt:g} s) x "
@@ -86,7 +87,7 @@ def output_estimate(model: LinearModel | NonlinearModel, profile: Profile,
     lin = model.linear if isinstance(model, NonlinearModel) else model
     t_end = T_END_FACTOR * profile.duration if t_end is None else float(t_end)
     dt = default_dt(lin) if dt is None else float(dt)
-    signals = 5 * lin.size + len(lin.gap_elements()) + len(lin.elements) + 3
+    signals = columns(list(TRACES), lin.size, len(lin.gap_elements()), len(lin.elements))
     if not (math.isfinite(t_end) and math.isfinite(dt) and t_end > 0.0 and dt > 0.0):
         return OutputEstimate(0, signals, t_end, dt)
     return OutputEstimate(round(t_end / dt) + 1, signals, t_end, dt)
