@@ -20,7 +20,7 @@ from podsim.models.views import build
 G = 9.80665
 
 
-@pytest.fixture(scope="module", params=["industrial-pod", "asymmetric-pod"])
+@pytest.fixture(scope="module", params=["industrial-pod-v1", "asymmetric-pod"])
 def eq(request: pytest.FixtureRequest) -> Equilibrium:
     return equilibrium(request.param)
 
@@ -86,13 +86,16 @@ def test_plenum_cushion_softens_as_the_gap_closes(eq: Equilibrium) -> None:
     assert state.stiffness[0] < 0.3 * state.stiffness[1]
 
 
-def test_small_maneuvers_converge_to_the_linear_response(eq: Equilibrium) -> None:
+@pytest.mark.parametrize("cushions", ["quasi-static", "dynamic"])
+def test_small_maneuvers_converge_to_the_linear_response(eq: Equilibrium, cushions: str
+                                                         ) -> None:
     """The nonlinear minus the linear response shrinks in proportion to the amplitude (the
     first neglected term is quadratic in q, so relative to q it is linear in a): 10 times
-    smaller a gives 10 times smaller relative difference, within 20 %."""
-    model = build_nonlinear(eq, "7dof", drag=False)
-    # the nonlinear model's cushion laws are quasi-static: compare with that linear model
-    lin = build(eq, "7dof", cushions="quasi-static")
+    smaller a gives 10 times smaller relative difference, within 20 %. Each cushion form
+    against the linear view of the same form (the static law with c(0), or the pressure
+    states)."""
+    model = build_nonlinear(eq, "7dof", drag=False, cushions=cushions)
+    lin = build(eq, "7dof", cushions=cushions)
     rel = []
     for a in (0.01 * G, 0.001 * G):
         p = mv.constant(a, 1.0)
@@ -144,7 +147,7 @@ def test_the_linear_model_is_optimistic_about_the_default_design() -> None:
     asserted as found. (It was shown at 0.5 g, 0.26 mm against 7 um, while the drive acted at
     the link attachment; with the drive at the array-track interface the linear model touches
     down at 0.5 g too, -0.24 mm.)"""
-    model = build_nonlinear(equilibrium("industrial-pod"), "7dof")
+    model = build_nonlinear(equilibrium("industrial-pod-v1"), "7dof")
     lin_gap = float(simulate(model.linear, mv.scurve(0.4 * G, 10.0))["gap"].min())
     nl = simulate(model, mv.scurve(0.4 * G, 10.0), t_end=15.0)
     assert lin_gap > 1e-4

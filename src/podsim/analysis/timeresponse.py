@@ -256,7 +256,7 @@ def simulate(model: LinearModel | NonlinearModel, profile: Profile, t_end: float
                                   "use at most 2,000,000"))
     times = np.linspace(0.0, steps * dt, steps + 1)
     n = lin.size
-    big = 2 * n if nonlinear else lin.state_size
+    big = model.state_size if isinstance(model, NonlinearModel) else lin.state_size
     x_init = np.zeros(big) if x0 is None else np.asarray(x0, dtype=float)
     if x_init.shape == (2 * n,) and big > 2 * n:
         x_init = np.concatenate([x_init, np.zeros(big - 2 * n)])
@@ -327,12 +327,16 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
     if isinstance(source, NonlinearModel):
         speed = source.speed + profile.speed(times)
         internal = np.full_like(q, np.nan)
-        internal[alive] = source.internal_force(q[alive], v[alive], speed[alive])
+        y = internal_states[alive] if source.pressures is not None else None
+        internal[alive] = source.internal_force(q[alive], v[alive], speed[alive], y)
         qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) + internal).T).T
         nl = np.zeros_like(forces)
-        nl[alive] = source.element_forces(q[alive], speed[alive])[0]
+        nl[alive] = source.element_forces(q[alive], speed[alive], y)[0]
+        c_gap = c.copy()
+        if source.pressures is not None:  # their pressures carry the damping
+            c_gap[source.pressures.columns] = 0.0
         forces[:, source.gap_index] = nl[:, source.gap_index] \
-            - (delta_dot * c)[:, source.gap_index]
+            - (delta_dot * c_gap)[:, source.gap_index]
         quasi = _nonlinear_quasi_static(source, profile, times)
     elif model.dynamic:
         out = model.outputs()

@@ -403,6 +403,83 @@ class PlenumCushion:
             labels=("body_pressure", "cavity_pressure"),
         )
 
+    def trim_pressures(self, p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient
+                       ) -> tuple[FloatArray, FloatArray]:
+        """The steady body and cavity pressures (p_b, p_c) [Pa] at (p_supply, gap): the rest
+        point of :meth:`pressure_rates`.
+
+        Parameters
+        ----------
+        p_supply : array_like
+            Supply pressure p_s [Pa], absolute, > ambient pressure.
+        gap : array_like
+            Air gap h [m], > 0 (broadcast with ``p_supply``).
+        ambient : Ambient
+            Tube state (p_a, T).
+
+        Returns
+        -------
+        (p_b, p_c) : tuple of ndarray
+        """
+        ps, h = _inputs(p_supply, gap, ambient)
+        sol = self._solve(ps, h, ambient)
+        return sol.pb, sol.pc
+
+    def pressure_rates(self, p_supply: ArrayLike, p_body: ArrayLike, p_cavity: ArrayLike,
+                       gap: ArrayLike, gap_rate: ArrayLike, ambient: Ambient
+                       ) -> tuple[FloatArray, FloatArray]:
+        """dp_b/dt and dp_c/dt [Pa/s] of the lumped volumes, nonlinear (the class docstring's
+        ``(V_i/(R T)) dp_i/dt = N_i - (p_i/(R T)) dV_i/dt``, not linearised)::
+
+            (V_b / R T) dp_b/dt = m_in(p_s, p_b) - m_l(p_b, p_c)
+            (V_c / R T) dp_c/dt = m_l(p_b, p_c) - m_e(p_c, h) - (p_c / R T) A_p dh/dt
+
+        with V_c = A_p (cavity_depth + h). The inlet and the lateral slot pass flow both ways
+        (a gap closing fast can push the cavity above the body pressure): each is the
+        orifice law from the higher to the lower pressure, with the sign of the difference.
+        The edge leak is the orifice law from p_c to p_a through L h; at h <= 0 (the pad
+        face on the guideway, only with skids) it is shut and V_c is that of the cavity.
+        Linearised at :meth:`trim_pressures` this is ``E x' = G x + g_h dh - w dh'``, the
+        system behind :meth:`dynamic_stiffness` (a test checks it by finite differences).
+        No checks (the time solver's inner loop); broadcast over all arguments.
+
+        Parameters
+        ----------
+        p_supply, p_body, p_cavity : array_like
+            Supply, body and cavity pressures [Pa], absolute, > 0.
+        gap, gap_rate : array_like
+            Air gap h [m] and its rate dh/dt [m/s].
+        ambient : Ambient
+            Tube state (p_a, T).
+
+        Returns
+        -------
+        (dp_b/dt, dp_c/dt) : tuple of ndarray [Pa/s]
+        """
+        rt = R_AIR * ambient.temperature
+        srt = math.sqrt(rt)
+        pb = np.asarray(p_body, dtype=np.float64)
+        pc = np.asarray(p_cavity, dtype=np.float64)
+        h = np.maximum(np.asarray(gap, dtype=np.float64), 0.0)
+        open_ = np.asarray(gap, dtype=np.float64) > 0.0
+        g_in = self.inlet_discharge * self.inlet_area / srt
+        g_l = self.lateral_discharge * self.lateral_area / srt
+        g_e = self.edge_discharge * self.perimeter * h / srt
+        m_in = _two_way(g_in, np.asarray(p_supply, dtype=np.float64), pb)
+        m_l = _two_way(g_l, pb, pc)
+        m_e, _, _ = _orifice(g_e, pc, ambient.pressure, GAMMA_AIR)
+        v_c = self.plate_area * (self.cavity_depth + h)
+        dpb = rt * (m_in - m_l) / self.body_volume
+        dpc = (rt * (m_l - m_e) - pc * self.plate_area * np.where(open_, gap_rate, 0.0)) / v_c
+        return np.asarray(dpb, dtype=np.float64), np.asarray(dpc, dtype=np.float64)
+
+    def lift_at(self, p_body: ArrayLike, p_cavity: ArrayLike, ambient: Ambient) -> FloatArray:
+        """The lift [N] of given body and cavity pressures,
+        ``F = (p_b - p_a)(A_b - A_p) + (p_c - p_a) A_p`` (the class docstring). No checks."""
+        a_b, a_c = self._areas()
+        return np.asarray(a_b * (np.asarray(p_body) - ambient.pressure)
+                          + a_c * (np.asarray(p_cavity) - ambient.pressure), dtype=np.float64)
+
     def max_lift(self, p_supply: ArrayLike, ambient: Ambient) -> FloatArray:
         """Supremum of the lift over the gap [N]: ``(p_s - p_a) A_b`` (the limit h -> 0+).
 
@@ -413,6 +490,15 @@ class PlenumCushion:
         ps = checks.array("p_supply", p_supply, "Pa", above=ambient.pressure,
                           what="the ambient pressure")
         return np.asarray((ps - ambient.pressure) * self.footprint_area, dtype=np.float64)
+
+
+def _two_way(conductance: float, p_1: FloatArray, p_2: FloatArray) -> FloatArray:
+    """Orifice mass flow from p_1 to p_2 [kg/s], negative when p_2 > p_1 (the orifice law
+    from the higher pressure to the lower one)."""
+    forward = p_1 >= p_2
+    up, down = np.where(forward, p_1, p_2), np.where(forward, p_2, p_1)
+    m, _, _ = _orifice(conductance, up, down, GAMMA_AIR)
+    return np.where(forward, m, -m)
 
 
 _PLENUM_RULES: tuple[ValidityRule, ...] = (

@@ -16,9 +16,18 @@ by its tangent at the equilibrium. Here the gap elements keep their force laws:
   ~1e-7, stiffness within ~1e-4 of the law; a test checks both), because the time solver
   calls it ~10^4 times and the plenum network costs ~3 ms per call; ``tabulated=False`` uses
   the law itself;
+* **plenum cushions carry their pressures as states** (``cushions="dynamic"``, the default;
+  :mod:`podsim.models.pressures`): the lift is that of the body and cavity pressures, which
+  follow the gap through the nonlinear lumped-volume dynamics, so the cushion's stiffness
+  and damping at every frequency (pneumatic hammer included) are in the run, and its c(0)
+  leaves C. The state is [q, q', y] (:attr:`NonlinearModel.state_size`). With
+  ``cushions="quasi-static"`` (and always for pads without volumes: thin film, lift map) the
+  cushion is its static law plus c(0), valid for omega tau << 1 only: a pad on a mount rings
+  at omega tau ~ 10, where a restrictive plenum's c(0) < 0 makes that model blow up within
+  milliseconds while the pressure states damp it;
 * K_rest = K - sum_e k_e J_e^T J_e: the links, the drive and the geometric stiffness stay
-  linear; C is the linear damping at the equilibrium (cushion and EDS damping change with gap
-  and speed; that is left out and said so);
+  linear; C is the linear damping at the equilibrium (the EDS damping changes with gap and
+  speed; that is left out and said so);
 * v(t) = v0 + Delta v(t) of the maneuver: the EDS lift and the magnetic drag D_m on each module
   (along -x, on the module's surge freedom where the view has one) follow the speed and the
   gap. Over a 0.5 g brake of 10 s the speed falls from 339 to 290 m/s; the lift changes by
@@ -89,6 +98,7 @@ from podsim.models.kinematics import (
     selection,
 )
 from podsim.models.linear import LinearModel
+from podsim.models.pressures import CushionPressures
 from podsim.models.views import _front_rear, _shares, build, placed
 
 #: A gap at or below this is a touchdown [m]: the time solver stops there.
@@ -147,10 +157,23 @@ class NonlinearModel:
     pads: list[str] = field(default_factory=list)
     _drive_unit: np.ndarray | None = field(default=None, repr=False)
     dynamic: LinearModel | None = field(default=None, repr=False)
+    pressures: CushionPressures | None = field(default=None, repr=False)
+    _c_dynamic: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def view(self) -> str:
         return self.linear.view
+
+    @property
+    def state_size(self) -> int:
+        """Length of the state [q, q', y]: 2 n plus the plenum cushions' pressure states."""
+        return 2 * self.linear.size + (self.pressures.size if self.pressures else 0)
+
+    @property
+    def state_labels(self) -> tuple[str, ...]:
+        labels = self.linear.labels
+        return (*labels, *(f"d/dt {lab}" for lab in labels),
+                *(self.pressures.labels if self.pressures else ()))
 
     def gaps(self, q: np.ndarray) -> np.ndarray:
         """Gap of every gap element [m] at displacement q (rows: time, columns: elements)."""
@@ -159,9 +182,12 @@ class NonlinearModel:
         gain = np.array([self.linear.elements[i].gap_gain for i in self.gap_index])
         return np.asarray(gap0 + gain * (np.atleast_2d(q) @ rows.T))
 
-    def element_forces(self, q: np.ndarray, speed: Any) -> tuple[np.ndarray, np.ndarray]:
+    def element_forces(self, q: np.ndarray, speed: Any, y: np.ndarray | None = None
+                       ) -> tuple[np.ndarray, np.ndarray]:
         """(F_e - F_e0 per element [N], zero for the linear ones; D_m - D_m0 per magnet
-        array [N]) at displacements ``q`` (one row per instant) and speeds ``speed``."""
+        array [N]) at displacements ``q`` (one row per instant) and speeds ``speed``; with
+        pressure states ``y`` the plenum cushions' lift is that of their pressures (without,
+        their static law at the gap)."""
         q2 = np.atleast_2d(np.asarray(q, dtype=float))
         nt = q2.shape[0]
         v = np.broadcast_to(np.asarray(speed, dtype=float), (nt,))
@@ -196,18 +222,25 @@ class NonlinearModel:
                 except SolverError as exc:  # the array would touch the track
                     raise Touchdown(el.name) from exc
                 force[t, i] = float(state.lift)
+        if y is not None and self.pressures is not None:
+            force[:, self.pressures.columns] = self.pressures.lift(y)
         out = force - self._f0
         mask = np.ones(out.shape[1], dtype=bool)
         mask[self.gap_index] = False
         out[:, mask] = 0.0
         return out, drag - self._drag0
 
-    def internal_force(self, q: np.ndarray, v: np.ndarray, speed: Any) -> np.ndarray:
+    def internal_force(self, q: np.ndarray, v: np.ndarray, speed: Any,
+                       y: np.ndarray | None = None) -> np.ndarray:
         """Generalised force of the springs, dampers, gap laws and drag at (q, q', speed); one
-        row per instant."""
+        row per instant. With the pressure states ``y`` (rows: instants) the plenum cushions
+        act through their pressures and their low-frequency damping c(0) is left out of C
+        (the states carry it); without, the quasi-static model (static law, C with c(0))."""
         q2, v2 = np.atleast_2d(q), np.atleast_2d(v)
-        dforce, ddrag = self.element_forces(q2, speed)
-        f = -q2 @ self.K_rest - v2 @ self.linear.C + dforce @ self.linear.rows
+        dforce, ddrag = self.element_forces(q2, speed, y)
+        damping = self._c_dynamic if (y is not None and self._c_dynamic is not None) \
+            else self.linear.C
+        f = -q2 @ self.K_rest - v2 @ damping + dforce @ self.linear.rows
         total = ddrag.sum(axis=1)
         for n, (row, _) in enumerate(self._drag_rows):
             if row is not None:  # drag along -x on the module, less the drive's take-up
@@ -241,9 +274,10 @@ class NonlinearModel:
         return normal, friction, gap, slip
 
     def rest_state(self, accel: float = 0.0) -> np.ndarray:
-        """The static state [q, q' = 0] at the start speed under the acceleration ``accel``
-        [m/s^2]: the initial state of a run that does not start at the trim (e.g. below the
-        lift-off speed, on the skids).
+        """The static state [q, q' = 0, y] at the start speed under the acceleration ``accel``
+        [m/s^2] (y: the plenum cushions' steady pressures at their gaps): the initial state
+        of a run that does not start at the trim (e.g. below the lift-off speed, on the
+        skids).
 
         Raises
         ------
@@ -255,7 +289,24 @@ class NonlinearModel:
         if np.isnan(q).any():
             raise SolverError(f"no static state at {self.speed:.6g} m/s and {accel:.6g} m/s^2: "
                               "a gap closes (no skids) or the balance does not settle")
-        return np.concatenate([q, np.zeros_like(q)])
+        y = self.pressures.rest(self.gaps(q)[:, self._pressure_gaps()])[0] \
+            if self.pressures is not None else np.zeros(0)
+        return np.concatenate([q, np.zeros_like(q), y])
+
+    def _pressure_gaps(self) -> np.ndarray:
+        """Columns of :meth:`gaps` that hold the pressurised cushions."""
+        assert self.pressures is not None
+        where = {i: k for k, i in enumerate(self.gap_index)}
+        return np.array([where[int(i)] for i in self.pressures.columns])
+
+    def pressure_rates(self, q: np.ndarray, v: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """y' of the pressure states at (q, q', y) (rows: instants)."""
+        assert self.pressures is not None
+        rows = self.linear.rows[self.pressures.columns]
+        gain = np.array([self.linear.elements[int(i)].gap_gain
+                         for i in self.pressures.columns])
+        gap = self.gaps(q)[:, self._pressure_gaps()]
+        return self.pressures.rates(y, gap, gain * (np.atleast_2d(v) @ rows.T))
 
     def quasi_static(self, accel: np.ndarray, speed: np.ndarray, tol: float = 1e-10,
                      max_iter: int = 100) -> np.ndarray:
@@ -314,18 +365,38 @@ class NonlinearSystem:
 
     @property
     def jacobian(self) -> np.ndarray:
-        """The linear view's state matrix: an approximate Jacobian for implicit solvers."""
-        lin = self.model.linear
+        """The state matrix at the trim: an approximate Jacobian for implicit solvers (the
+        linear view's, with the pressure states' own tangent where the model has them)."""
+        model, lin = self.model, self.model.linear
         n = lin.size
-        return np.block([[np.zeros((n, n)), np.eye(n)],
-                         [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
+        p = model.pressures
+        if p is None:
+            return np.block([[np.zeros((n, n)), np.eye(n)],
+                             [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
+        assert model._c_dynamic is not None
+        cols = p.columns
+        rows = lin.rows[cols] * np.array([lin.elements[int(i)].gap_gain for i in cols])[:, None]
+        k_gap = np.array([lin.elements[int(i)].stiffness for i in cols])
+        a_yy, a_yh, a_yr, f_y = p.tangent(np.array([lin.elements[int(i)].gap for i in cols]))
+        # the pressurised cushions act through y: their static stiffness leaves K
+        k_dyn = lin.K - (rows.T * k_gap) @ rows
+        m_inv = np.linalg.inv(lin.M)
+        return np.block([
+            [np.zeros((n, n)), np.eye(n), np.zeros((n, p.size))],
+            [-m_inv @ k_dyn, -m_inv @ model._c_dynamic, m_inv @ lin.rows[cols].T @ f_y],
+            [a_yh @ rows, a_yr @ rows, a_yy]])
 
     def derivative(self, t: float, x: np.ndarray, a: float) -> np.ndarray:
-        lin = self.model.linear
+        model, lin = self.model, self.model.linear
         n = lin.size
-        speed = self.model.speed + float(self.profile.speed(t))
-        f = self.model.internal_force(x[:n], x[n:], speed)[0] + lin.b * a
-        return np.concatenate([x[n:], np.linalg.solve(lin.M, f)])
+        speed = model.speed + float(self.profile.speed(t))
+        if model.pressures is None:
+            f = model.internal_force(x[:n], x[n:], speed)[0] + lin.b * a
+            return np.concatenate([x[n:], np.linalg.solve(lin.M, f)])
+        q, v, y = x[:n], x[n:2 * n], x[2 * n:]
+        f = model.internal_force(q, v, speed, y)[0] + lin.b * a
+        return np.concatenate([v, np.linalg.solve(lin.M, f),
+                               model.pressure_rates(q, v, y)[0]])
 
     def closest(self, x: np.ndarray) -> str:
         """Name of the gap element with the smallest gap in state ``x``."""
@@ -355,7 +426,8 @@ class Touchdown(SolverError):
 
 
 def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool = True,
-                    tabulated: bool = True, start_speed: float | None = None) -> NonlinearModel:
+                    tabulated: bool = True, start_speed: float | None = None,
+                    cushions: str = "dynamic") -> NonlinearModel:
     """The nonlinear model of ``view`` (see the module docstring).
 
     Parameters
@@ -371,6 +443,11 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         False evaluates the cushion law itself at every call instead of its spline.
     start_speed : float, optional
         Speed at the start of a run [m/s], >= 0; default the trim's.
+    cushions : {"dynamic", "quasi-static"}
+        ``dynamic``: the plenum cushions' pressures are states (:mod:`podsim.models.pressures`);
+        ``quasi-static``: every cushion is its static law with the damping c(0) (valid for
+        omega tau << 1 only). Cushions without volumes (thin film, lift map) are quasi-static
+        either way.
 
     Returns
     -------
@@ -386,16 +463,18 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
     eq = source if isinstance(source, Equilibrium) else solve_equilibrium(source)
     if start_speed is not None and not (np.isfinite(start_speed) and start_speed >= 0.0):
         raise ArgumentError(Problem("start_speed", start_speed, "must be a speed >= 0 m/s"))
+    if cushions not in ("dynamic", "quasi-static"):
+        raise ArgumentError(Problem("cushions", cushions, "must be 'dynamic' or 'quasi-static'"))
     # The force laws here are quasi-static, so the view they replace is the quasi-static one;
     # it already gives every mounted pad its heave freedom and mount (views._cushions).
     lin = build(eq, view, cushions="quasi-static")
     parts = eq.parts
     pads = _pads_of(lin, eq)
     by_name = {el.name: i for i, el in enumerate(lin.elements)}
-    cushions: dict[str, list[tuple[int, CushionElement]]] = {}
+    cushions_of: dict[str, list[tuple[int, CushionElement]]] = {}
     for c in parts.cushions:
         if c.name in by_name:
-            cushions.setdefault(c.pad, []).append((by_name[c.name], c))
+            cushions_of.setdefault(c.pad, []).append((by_name[c.name], c))
     arrays: list[tuple[int, MagnetElement, float]] = []
     chains: list[tuple[int, MagnetElement, float]] = []
     q_eq = np.array([eq.heave, eq.pitch, eq.roll])
@@ -410,7 +489,7 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         else:
             raise ArgumentError(Problem("model", view, f"element {m.name} is of kind "
                                       f"'{lin.elements[i].kind}', which has no force law here"))
-    gap_index = sorted([i for idx in cushions.values() for i, _ in idx]
+    gap_index = sorted([i for idx in cushions_of.values() for i, _ in idx]
                        + [i for i, _, _ in arrays] + [i for i, _, _ in chains])
     k_rest = lin.K.copy()
     for i in gap_index:
@@ -424,16 +503,27 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         drag_rows.append((labels.index(label) if drag and label in labels else None, m))
     share = _drive_take_up(eq, lin, [m for _, m in drag_rows])
     speed = float(parts.speed)
-    tables = {pad: _table(idx, lin, parts.ambient) for pad, idx in cushions.items()} \
+    tables = {pad: _table(idx, lin, parts.ambient) for pad, idx in cushions_of.items()} \
         if tabulated else {}
     skids = _skids(eq, lin)
-    rest = (cushions, arrays, chains, drag_rows, share, parts.ambient, tables)
+    rest = (cushions_of, arrays, chains, drag_rows, share, parts.ambient, tables)
     model = NonlinearModel(lin, k_rest, gap_index, speed, *rest,
                            np.zeros((1, len(lin.elements))), np.zeros((1, len(arrays))))
     f0, d0 = model.element_forces(np.zeros(lin.size), speed)
     start = speed if start_speed is None else float(start_speed)
+    pressures, c_dyn = None, None
+    if cushions == "dynamic":
+        flat = [pair for idx in cushions_of.values() for pair in idx]
+        gaps = np.array([float(lin.elements[i].gap or 0.0) for i, _ in flat])
+        pressures = CushionPressures.of(flat, gaps, parts.ambient)
+    if pressures is not None:
+        c_dyn = lin.C.copy()
+        for i in pressures.columns:  # the states carry the cushion's damping
+            el, row = lin.elements[int(i)], lin.rows[int(i)]
+            c_dyn -= el.damping * np.outer(row, row)
     return NonlinearModel(lin, k_rest, gap_index, start, *rest, f0, d0, speed, skids, pads,
-                          _drive_unit(lin) if skids else None, build(eq, view))
+                          _drive_unit(lin) if skids else None, build(eq, view),
+                          pressures, c_dyn)
 
 
 def _pads_of(lin: LinearModel, eq: Equilibrium) -> list[str]:

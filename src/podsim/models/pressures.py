@@ -1,0 +1,140 @@
+"""The pressure states of plenum cushions in the nonlinear model.
+
+A plenum cushion's lift follows its two pressures, which follow the gap through the lumped
+volume dynamics (:meth:`podsim.forces.plenum.PlenumCushion.pressure_rates`, nonlinear):
+
+    (V_b / R T) p_b' = m_in(p_s, p_b) - m_l(p_b, p_c)
+    (V_c / R T) p_c' = m_l(p_b, p_c) - m_e(p_c, h) - (p_c / R T) A_p h'
+    F = (p_b - p_a)(A_b - A_p) + (p_c - p_a) A_p
+
+so the nonlinear model carries the cushion's own dynamics (its stiffness and damping at every
+frequency, pneumatic hammer included) and not only its static law F(h) with the low-frequency
+damping c(0), which holds only for omega tau << 1. A pad on a mount rings at ~50-100 Hz, where
+omega tau ~ 10: there the quasi-static form is not just inaccurate but wrong in sign (c(0) < 0
+for a restrictive inlet, while the pressure states damp the pad).
+
+States: per cushion, ``y = (p_b - p_b0, p_c - p_c0) / p_s`` (dimensionless, 0 at the trim, of
+order 0.01-0.1 like the displacements in mm, so that one absolute tolerance fits all states),
+in the order of the cushions. Linearised at the trim these states give exactly the dynamic
+stiffness K(s) of the linear views (:meth:`~podsim.forces.plenum.PlenumCushion.state_space`
+realises the same K(s) in shifted coordinates; a test compares the two).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from podsim.assembly.elements import CushionElement
+from podsim.forces.gas import Ambient
+from podsim.forces.plenum import PlenumCushion
+
+
+@dataclass(frozen=True)
+class CushionPressures:
+    """Pressure states of the plenum cushions of a nonlinear model (see the module docstring).
+
+    Attributes
+    ----------
+    columns : indices of the cushions into the linear view's elements, one per cushion.
+    names : the cushions' names.
+    laws : each cushion's plenum law.
+    supply : each cushion's supply pressure p_s [Pa].
+    p0 : the trim pressures (p_b0, p_c0) of each cushion [Pa], shape (k, 2).
+    ambient : the tube state.
+    """
+
+    columns: np.ndarray
+    names: tuple[str, ...]
+    laws: tuple[PlenumCushion, ...]
+    supply: np.ndarray
+    p0: np.ndarray
+    ambient: Ambient
+
+    @classmethod
+    def of(cls, cushions: list[tuple[int, CushionElement]], gaps: np.ndarray,
+           ambient: Ambient) -> CushionPressures | None:
+        """The states of the plenum cushions among ``cushions`` ((element index, element)
+        pairs) at their trim ``gaps`` [m]; None when none is a plenum."""
+        pick = [(k, i, c) for k, (i, c) in enumerate(cushions)
+                if isinstance(c.model, PlenumCushion)]
+        if not pick:
+            return None
+        laws = tuple(c.model for _, _, c in pick if isinstance(c.model, PlenumCushion))
+        supply = np.array([c.supply_pressure for _, _, c in pick], dtype=float)
+        p0 = np.array([np.ravel(law.trim_pressures(ps, gaps[k], ambient))
+                       for (k, _, _), law, ps in zip(pick, laws, supply, strict=True)])
+        return cls(np.array([i for _, i, _ in pick]), tuple(c.name for _, _, c in pick),
+                   laws, supply, p0, ambient)
+
+    @property
+    def size(self) -> int:
+        return 2 * len(self.names)
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        return tuple(f"{n} {which} pressure" for n in self.names for which in ("body", "cavity"))
+
+    def pressures(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(p_b, p_c) [Pa] of states ``y`` (rows: instants), each (instants, cushions)."""
+        y3 = np.atleast_2d(y).reshape(-1, len(self.names), 2)
+        p = self.p0[None] + y3 * self.supply[None, :, None]
+        return p[..., 0], p[..., 1]
+
+    @cached_property
+    def groups(self) -> list[tuple[PlenumCushion, np.ndarray]]:
+        """The cushions by law (one evaluation per law, not per cushion): (law, indices)."""
+        found: dict[int, tuple[PlenumCushion, list[int]]] = {}
+        for k, law in enumerate(self.laws):
+            found.setdefault(id(law), (law, []))[1].append(k)
+        return [(law, np.array(idx)) for law, idx in found.values()]
+
+    def lift(self, y: np.ndarray) -> np.ndarray:
+        """Lift of every cushion [N] (instants, cushions)."""
+        pb, pc = self.pressures(y)
+        out = np.empty_like(pb)
+        for law, idx in self.groups:
+            out[:, idx] = law.lift_at(pb[:, idx], pc[:, idx], self.ambient)
+        return out
+
+    def rates(self, y: np.ndarray, gap: np.ndarray, gap_rate: np.ndarray) -> np.ndarray:
+        """y' (instants, 2 k) at states ``y``, gaps [m] and gap rates [m/s] (instants, k)."""
+        pb, pc = self.pressures(y)
+        gap, gap_rate = np.atleast_2d(gap), np.atleast_2d(gap_rate)
+        out = np.empty((pb.shape[0], len(self.names), 2))
+        for law, idx in self.groups:
+            ps = self.supply[idx]
+            dpb, dpc = law.pressure_rates(ps, pb[:, idx], pc[:, idx], gap[:, idx],
+                                          gap_rate[:, idx], self.ambient)
+            out[:, idx, 0] = dpb / ps
+            out[:, idx, 1] = dpc / ps
+        return out.reshape(pb.shape[0], -1)
+
+    def rest(self, gap: np.ndarray) -> np.ndarray:
+        """The steady states y at gaps ``gap`` [m] (instants, k); a gap at or below zero is
+        held at the smallest one the law solves (1e-7 m: the pad face on the guideway)."""
+        gap2 = np.maximum(np.atleast_2d(gap), 1e-7)
+        out = np.empty((gap2.shape[0], len(self.names), 2))
+        for k, law in enumerate(self.laws):
+            pb, pc = law.trim_pressures(self.supply[k], gap2[:, k], self.ambient)
+            out[:, k, 0] = (pb - self.p0[k, 0]) / self.supply[k]
+            out[:, k, 1] = (pc - self.p0[k, 1]) / self.supply[k]
+        return out.reshape(gap2.shape[0], -1)
+
+    def tangent(self, gaps: np.ndarray) -> tuple[np.ndarray, ...]:
+        """The linearisation at the trim: (dy'/dy (2k x 2k), dy'/dh (2k x k), dy'/dh'
+        (2k x k), dF/dy (k x 2k)), from the law's own E, G, g_h, w and a."""
+        k = len(self.names)
+        a_yy, a_yh, a_yr, f_y = (np.zeros((2 * k, 2 * k)), np.zeros((2 * k, k)),
+                                 np.zeros((2 * k, k)), np.zeros((k, 2 * k)))
+        for j, law in enumerate(self.laws):
+            sol = law._solve(np.array([self.supply[j]]), np.array([gaps[j]]), self.ambient)
+            e, w, a = law._matrices(sol, self.ambient)
+            s = slice(2 * j, 2 * j + 2)
+            a_yy[s, s] = sol.jac[0] / e[0][:, None]
+            a_yh[s, j] = sol.g_h[0] / e[0] / self.supply[j]
+            a_yr[s, j] = -w[0] / e[0] / self.supply[j]
+            f_y[j, s] = a * self.supply[j]
+        return a_yy, a_yh, a_yr, f_y
