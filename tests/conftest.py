@@ -10,7 +10,7 @@ from podsim.sizing import size
 
 @pytest.fixture(scope="session")
 def intent() -> Intent:
-    obj = load("industrial-pod")
+    obj = load("industrial-pod-v1")
     assert isinstance(obj, Intent)
     return obj
 

@@ -539,7 +539,8 @@ def check(design: DesignLike, criteria: str | os.PathLike[str] | Mapping[str, An
         The same pod with the other cushion law (reduced-order network or CFD lift map),
         measured too: its cushion-dependent values are shown beside the design's, the
         cushion-model uncertainty. ``"auto"``: the built-in twin of a preset given by name
-        (``industrial-pod`` and ``industrial-pod-cfd`` are each other's). None: not assessed.
+        (``industrial-pod`` and ``industrial-pod-cfd`` are each other's, and so are
+        ``industrial-pod-v1`` and ``industrial-pod-v1-cfd``). None: not assessed.
     jobs : int
         Worker processes for the nonlinear maneuvers (>= 1).
     progress : callable, optional

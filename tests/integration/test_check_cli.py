@@ -25,7 +25,7 @@ def _file(tmp_path: Path, text: str) -> str:
 
 
 def test_a_failing_pod_gets_the_answer_first_and_exit_code_1(tmp_path: Path) -> None:
-    res = podsim("check", "industrial-pod", "--criteria", _file(tmp_path, QUICK), "--jobs", "1")
+    res = podsim("check", "industrial-pod-v1", "--criteria", _file(tmp_path, QUICK), "--jobs", "1")
     assert res.returncode == 1, res.stderr
     first = res.stdout.splitlines()[0]
     assert first.startswith("industrial-pod: FAIL: the pod is not fit to run")
@@ -46,7 +46,7 @@ def test_json_holds_every_check_with_its_margin(tmp_path: Path) -> None:
     res = podsim("check", "--criteria", _file(tmp_path, QUICK), "--json", "--jobs", "1")
     assert res.returncode == 1
     data = json.loads(res.stdout)
-    assert data["outcome"] == "FAIL" and data["design"] == "industrial-pod"
+    assert data["outcome"] == "FAIL" and data["design"] == "industrial-pod-v1"
     checks = {c["criterion"]: c for c in data["checks"]}
     assert "cushion_gap" not in checks and len(checks) == 8
     reserve = checks["load_reserve"]

@@ -14,7 +14,7 @@ def broken(tmp_path_factory: pytest.TempPathFactory) -> Path:
     from podsim.design import dumps, load
 
     path = tmp_path_factory.mktemp("bad") / "broken.toml"
-    toml = dumps(load("industrial-pod")).replace("nominal_gap = 0.001\n",
+    toml = dumps(load("industrial-pod-v1")).replace("nominal_gap = 0.001\n",
                                                    'nominal_gap = "3 kg"\n', 1)
     assert '"3 kg"' in toml
     path.write_text(toml, encoding="utf-8")
@@ -30,7 +30,7 @@ def test_validate_broken_file_exits_2_and_names_the_field(broken: Path) -> None:
 
 
 def test_validate_preset() -> None:
-    res = podsim("design", "validate", "industrial-pod")
+    res = podsim("design", "validate", "industrial-pod-v1")
     assert res.returncode == 0, res.stderr
     assert "valid intent" in res.stdout
 
@@ -54,7 +54,7 @@ def test_equilibrium_json_balances() -> None:
 
 
 def test_size_json_reports_the_budget() -> None:
-    res = podsim("size", "--json")
+    res = podsim("size", "industrial-pod-v1", "--json")
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
     assert data["air_flow_over_alpha_budget"] == pytest.approx(
@@ -64,7 +64,7 @@ def test_size_json_reports_the_budget() -> None:
 
 def test_design_size_writes_a_valid_design(tmp_path: Path) -> None:
     out = tmp_path / "pod.toml"
-    res = podsim("design", "size", "industrial-pod", "-o", str(out))
+    res = podsim("design", "size", "industrial-pod-v1", "-o", str(out))
     assert res.returncode == 0, res.stderr
     again = podsim("design", "validate", str(out))
     assert again.returncode == 0, again.stderr
@@ -95,7 +95,7 @@ def test_off_design_speed() -> None:
 
 
 def test_unwritable_outputs_exit_2(tmp_path: Path) -> None:
-    res = podsim("design", "size", "industrial-pod", "-o", str(tmp_path / "no" / "x.toml"))
+    res = podsim("design", "size", "industrial-pod-v1", "-o", str(tmp_path / "no" / "x.toml"))
     assert res.returncode == 2
     assert "cannot be written" in res.stderr
     afile = tmp_path / "afile"
@@ -109,7 +109,7 @@ def test_unwritable_outputs_exit_2(tmp_path: Path) -> None:
 
 def test_presets_are_listed_and_valid() -> None:
     names = podsim("design", "list").stdout.split()
-    assert {"industrial-pod", "asymmetric-pod"} <= set(names)
+    assert {"industrial-pod-v1", "asymmetric-pod"} <= set(names)
     for name in names:
         res = podsim("design", "validate", name)
         assert res.returncode == 0, res.stderr
@@ -136,7 +136,7 @@ def test_modes_json_has_the_issue_keys(view: str) -> None:
 
 
 def test_modes_table_describes_the_modes() -> None:
-    res = podsim("modes", "--model", "3dof")
+    res = podsim("modes", "industrial-pod-v1", "--model", "3dof")
     assert res.returncode == 0, res.stderr
     assert "pure roll" in res.stdout and "heave–pitch, opposite sense" in res.stdout
 

@@ -47,7 +47,7 @@ def test_show_json_has_the_hash() -> None:
 def _intent_with(tmp_path: Path, field: str, value: object) -> Path:
     import tomli_w
 
-    data = to_dict(load("industrial-pod"))
+    data = to_dict(load("industrial-pod-v1"))
     table, key = field.split(".")
     data[table][key] = value
     path = tmp_path / "pod.toml"
@@ -103,7 +103,7 @@ def test_deeply_nested_file_is_a_clean_error(tmp_path: Path, text: str) -> None:
 
 
 def test_export_checks_its_target_first(tmp_path: Path) -> None:
-    res = podsim("design", "export", "industrial-pod", "-o", "")
+    res = podsim("design", "export", "industrial-pod-v1", "-o", "")
     assert res.returncode == 2 and "-o = ''" in res.stderr
     res = podsim("design", "export", "no-such-pod", "-o", str(tmp_path / "missing" / "x.toml"))
     assert res.returncode == 2 and "does not exist" in res.stderr  # the target, before loading

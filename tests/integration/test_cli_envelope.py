@@ -8,7 +8,7 @@ from clirun import podsim
 
 
 def test_envelope_json() -> None:
-    done = podsim("envelope", "industrial-pod", "--json", "--samples", "3", "--tol", "2")
+    done = podsim("envelope", "industrial-pod-v1", "--json", "--samples", "3", "--tol", "2")
     assert done.returncode == 0, done.stderr
     data = json.loads(done.stdout)
     assert data["levitates"] is True and 20.0 < data["liftoff_speed"] < 40.0

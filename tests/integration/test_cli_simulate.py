@@ -10,12 +10,15 @@ import numpy as np
 import pytest
 from clirun import podsim
 
+#: The first reference pod: these runs test the command on its fixed numbers and modes.
+V1 = "industrial-pod-v1"
+
 DOF_KEYS = {"body_surge", "body_heave", "body_pitch", "front_surge", "front_heave",
             "rear_surge", "rear_heave"}
 
 
 def test_simulate_json_has_the_measures() -> None:
-    res = podsim("simulate", "--model", "7dof", "--profile", "linear", "--mean-accel", "0.5g",
+    res = podsim("simulate", V1, "--model", "7dof", "--profile", "linear", "--mean-accel", "0.5g",
                  "--duration", "10s", "--braking", "--json")
     assert res.returncode == 0, res.stderr
     data = json.loads(res.stdout)
@@ -28,7 +31,7 @@ def test_simulate_json_has_the_measures() -> None:
     assert e["units"]["peak"]["body_pitch"] == "rad" and e["units"]["t_end"] == "s"
     assert e["min_cushion_gap"] < 0  # the default design touches down here; see the warning
     assert any("closes" in w for w in data["warnings"])
-    assert data["design"]["name"] == "industrial-pod" and len(data["design"]["sha256"]) == 64
+    assert data["design"]["name"] == "industrial-pod-v1" and len(data["design"]["sha256"]) == 64
     assert data["settings"]["solver"] == "exact"
 
 
@@ -36,7 +39,7 @@ def test_simulate_out_writes_netcdf_csv_and_summary(tmp_path: Path) -> None:
     import xarray as xr
 
     out = tmp_path / "run"
-    res = podsim("simulate", "--model", "3dof", "--profile", "scurve", "--jerk", "3 m/s^3",
+    res = podsim("simulate", V1, "--model", "3dof", "--profile", "scurve", "--jerk", "3 m/s^3",
                  "--t-end", "12 s", "--out", str(out), "--keep", "full", "--csv")
     assert res.returncode == 0, res.stderr
     assert "scurve" in res.stdout
@@ -44,7 +47,7 @@ def test_simulate_out_writes_netcdf_csv_and_summary(tmp_path: Path) -> None:
                                                "podsim-manifest.json"}
     with xr.open_dataset(out / "results.nc") as ds:
         assert list(ds["dof"].values) == ["heave", "pitch", "roll"]
-        assert ds.attrs["design"] == "industrial-pod"
+        assert ds.attrs["design"] == "industrial-pod-v1"
         assert ds.attrs["profile"] == "scurve"
         assert json.loads(ds.attrs["profile_settings"])["jerk_limit_m_s3"] == 3.0
         q = ds["displacement"].values
@@ -64,7 +67,7 @@ def test_simulate_out_writes_netcdf_csv_and_summary(tmp_path: Path) -> None:
 def test_simulate_a_csv_profile(tmp_path: Path) -> None:
     f = tmp_path / "brake.csv"
     f.write_text("time [s], accel [g]\n0, 0\n1, 0.2\n3, 0.2\n4, 0\n")
-    res = podsim("simulate", "--profile", str(f), "--json")
+    res = podsim("simulate", V1, "--profile", str(f), "--json")
     assert res.returncode == 0, res.stderr
     e = json.loads(res.stdout)["maneuver"]
     assert e["profile"] == "table" and e["duration"] == 4.0
@@ -86,7 +89,7 @@ def test_simulate_a_csv_profile(tmp_path: Path) -> None:
 def test_simulate_bad_input_exits_2_naming_the_option(tmp_path: Path, args: list[str],
                                                       field: str) -> None:
     out = tmp_path / "never"
-    res = podsim("simulate", *args, "--out", str(out))
+    res = podsim("simulate", V1, *args, "--out", str(out))
     assert res.returncode == 2, res.stdout + res.stderr
     assert field in res.stderr
     assert "Traceback" not in res.stderr
@@ -96,18 +99,18 @@ def test_simulate_bad_input_exits_2_naming_the_option(tmp_path: Path, args: list
 def test_csv_profile_rejects_mean_accel(tmp_path: Path) -> None:
     f = tmp_path / "p.csv"
     f.write_text("t [s], a [m/s^2]\n0, 0\n1, 1\n")
-    res = podsim("simulate", "--profile", str(f), "--mean-accel", "0.3g")
+    res = podsim("simulate", V1, "--profile", str(f), "--mean-accel", "0.3g")
     assert res.returncode == 2
     assert "--mean-accel" in res.stderr and "CSV" in res.stderr
 
 
 def test_bare_numbers_are_si() -> None:
-    res = podsim("simulate", "--model", "3dof", "--duration", "10", "--mean-accel", "4.9",
+    res = podsim("simulate", V1, "--model", "3dof", "--duration", "10", "--mean-accel", "4.9",
                  "--speed", "100", "--dt", "0.01", "--json")
     assert res.returncode == 0, res.stderr
     e = json.loads(res.stdout)["maneuver"]
     assert e["mean_accel"] == pytest.approx(4.9) and e["duration"] == 10.0
-    eq = json.loads(podsim("equilibrium", "--speed", "100", "--json").stdout)
+    eq = json.loads(podsim("equilibrium", V1, "--speed", "100", "--json").stdout)
     assert eq["speed"] == 100.0
 
 
@@ -118,13 +121,13 @@ def test_bare_numbers_are_si() -> None:
      "--set drive.front_share is given more than once; the last value, '0.5', is used"),
 ])
 def test_ignored_or_overridden_options_say_so(args: list[str], warning: str) -> None:
-    res = podsim("simulate", "--model", "3dof", "--dt", "0.01", "--json", *args)
+    res = podsim("simulate", V1, "--model", "3dof", "--dt", "0.01", "--json", *args)
     assert res.returncode == 0, res.stderr
     assert "warning: " + warning in " ".join(res.stderr.split())
 
 
 def test_last_set_wins() -> None:
-    res = podsim("equilibrium", "--json", "--set", "operating.speed=50",
+    res = podsim("equilibrium", V1, "--json", "--set", "operating.speed=50",
                  "--set", "operating.speed=60")
     assert res.returncode == 0 and json.loads(res.stdout)["speed"] == 60.0
 
@@ -133,7 +136,7 @@ def test_csv_without_a_unit_header_is_rejected(tmp_path: Path) -> None:
     """Regression: the first row of a headerless file was silently read as the header."""
     f = tmp_path / "nohead.csv"
     f.write_text("0, 0\n1, 1\n2, 0\n")
-    res = podsim("simulate", "--profile", str(f))
+    res = podsim("simulate", V1, "--profile", str(f))
     assert res.returncode == 2
     assert "invalid argument" in res.stderr and "invalid design" not in res.stderr
     assert "must be a header naming each column's unit" in " ".join(res.stderr.split())
@@ -144,7 +147,7 @@ def test_csv_in_the_wrong_time_unit_is_refused_before_running(tmp_path: Path) ->
     f = tmp_path / "hours.csv"
     f.write_text("time [min], accel [g]\n0, 0\n1, 0.1\n120, 0.1\n121, 0\n")
     out = tmp_path / "never"
-    res = podsim("simulate", "--profile", str(f), "--out", str(out))
+    res = podsim("simulate", V1, "--profile", str(f), "--out", str(out))
     assert res.returncode == 2
     message = " ".join(res.stderr.split())
     assert "--t-end/--dt" in message and "x 8 bytes = 7.84 GB" in message
@@ -153,14 +156,14 @@ def test_csv_in_the_wrong_time_unit_is_refused_before_running(tmp_path: Path) ->
 
 def test_large_run_is_announced() -> None:
     # 200,001 samples x 66 signals of the 3-DOF view x 8 bytes = 106 MB > 100 MB.
-    res = podsim("simulate", "--model", "3dof", "--profile", "cruise", "--t-end", "2000",
+    res = podsim("simulate", V1, "--model", "3dof", "--profile", "cruise", "--t-end", "2000",
                  "--dt", "0.01", "--json")
     assert res.returncode == 0, res.stderr
     assert "warning: large run: 200,001 samples" in " ".join(res.stderr.split())
 
 
 def test_json_errors_go_to_stderr_as_json() -> None:
-    res = podsim("simulate", "--dt", "0", "--json")
+    res = podsim("simulate", V1, "--dt", "0", "--json")
     assert res.returncode == 2 and res.stdout == ""
     doc = json.loads(res.stderr)
     assert doc["error"] == "argument" and doc["exit_code"] == 2
@@ -170,7 +173,7 @@ def test_json_errors_go_to_stderr_as_json() -> None:
 @pytest.mark.parametrize("args", [["--dt", "0 s"], ["--solver", "euler"], ["--model", "9dof"],
                                   ["--profile", "zigzag"], ["--out", ""]])
 def test_argument_errors_are_not_design_errors(args: list[str]) -> None:
-    res = podsim("simulate", *args)
+    res = podsim("simulate", V1, *args)
     assert res.returncode == 2
     assert "invalid argument" in res.stderr and "invalid design" not in res.stderr
 
@@ -202,7 +205,7 @@ def test_rerun_replaces_the_earlier_results_whole(tmp_path: Path) -> None:
     write_folder(out, {"summary.json": "{}", "figures/old.png": b"old"})
     old = os.umask(0o022)
     try:
-        res = podsim("simulate", "--model", "3dof", "--dt", "0.01", "--out", str(out), "--csv")
+        res = podsim("simulate", V1, "--model", "3dof", "--dt", "0.01", "--out", str(out), "--csv")
     finally:
         os.umask(old)
     assert res.returncode == 0, res.stderr
@@ -217,6 +220,6 @@ def test_a_folder_of_the_users_is_not_touched(tmp_path: Path) -> None:
     mine = tmp_path / "mine"
     mine.mkdir()
     (mine / "notes.txt").write_text("keep")
-    res = podsim("simulate", "--out", str(mine))
+    res = podsim("simulate", V1, "--out", str(mine))
     assert res.returncode == 2 and "podsim did not write" in res.stderr
     assert [p.name for p in mine.iterdir()] == ["notes.txt"]

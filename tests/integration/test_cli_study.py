@@ -62,7 +62,7 @@ def test_design_is_positional_and_the_option_is_deprecated(tmp_path: Path,
     old = podsim("study", "--design", str(broken), "--out", str(out))
     assert old.returncode == 2 and "invalid design" in old.stderr
     assert "--design is deprecated" in old.stderr
-    twice = podsim("study", "industrial-pod", "--design", str(broken), "--out", str(out))
+    twice = podsim("study", "industrial-pod-v1", "--design", str(broken), "--out", str(out))
     assert twice.returncode == 2 and "the design is given twice" in twice.stderr
     assert not out.exists()
     assert "--design" not in podsim("study", "--help").stdout  # hidden
@@ -81,7 +81,7 @@ def test_ignored_options_say_so(tmp_path: Path, broken: Path, args: list[str],
 
 def test_a_small_study_reports_progress(tmp_path: Path) -> None:
     out = tmp_path / "results"
-    res = podsim("study", "industrial-pod", "--profiles", "constant", "--directions", "braking",
+    res = podsim("study", "industrial-pod-v1", "--profiles", "constant", "--directions", "braking",
                  "--skip", "nonlinear,verification,figures", "--mean-accel", "0.3g",
                  "--out", str(out))
     assert res.returncode == 0, res.stderr

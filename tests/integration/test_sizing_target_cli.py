@@ -14,7 +14,7 @@ from podsim.design.io import from_dict
 
 
 def _intent_file(tmp_path: Path, ratio: float) -> Path:
-    base = load("industrial-pod")
+    base = load("industrial-pod-v1")
     assert isinstance(base, Intent)
     data = to_dict(base)
     data["cushions"]["pad"]["inlet_diameter"] = "auto"
@@ -42,7 +42,7 @@ def test_target_out_of_reach_names_the_field(tmp_path: Path) -> None:
 
 
 def test_equilibrium_json_has_the_figures_of_merit() -> None:
-    run = podsim("equilibrium", "industrial-pod", "--json")
+    run = podsim("equilibrium", "industrial-pod-v1", "--json")
     assert run.returncode == 0, run.stderr
     data = json.loads(run.stdout)
     c = data["cushions"][0]

@@ -39,7 +39,7 @@ def events() -> list[Progress]:
 def result(tmp_path_factory: pytest.TempPathFactory, events: list[Progress]
            ) -> tuple[Path, StudySummary]:
     out = tmp_path_factory.mktemp("study") / "results"
-    return out, run_study("industrial-pod", out, progress=events.append)
+    return out, run_study("industrial-pod-v1", out, progress=events.append)
 
 
 @pytest.fixture(scope="module")
@@ -80,8 +80,8 @@ def test_summary_json_is_the_returned_summary(result: tuple[Path, StudySummary],
 
 def test_summary_has_the_measures_with_their_units(summary: dict[str, Any]) -> None:
     assert summary["podsim_version"]
-    assert summary["design"] == {"name": "industrial-pod", "sha256": summary["design"]["sha256"],
-                                 "source": "industrial-pod"}
+    assert summary["design"] == {"name": "industrial-pod-v1", "sha256": summary["design"]["sha256"],
+                                 "source": "industrial-pod-v1"}
     assert len(summary["design"]["sha256"]) == 64
     eq = summary["equilibrium"]
     assert {"heave", "pitch", "cushions", "magnets"} <= set(eq)
@@ -223,8 +223,8 @@ def test_worker_processes_give_the_same_results(tmp_path: Path) -> None:
     verification's eigen-solutions have differed in their last bits from a fresh worker's
     (LAPACK's SIMD paths depend on memory alignment). The linear runs, computed in this process
     both times, give a byte-identical results file."""
-    one = run_study("industrial-pod", tmp_path / "one", SMALL)
-    two = run_study("industrial-pod", tmp_path / "two",
+    one = run_study("industrial-pod-v1", tmp_path / "one", SMALL)
+    two = run_study("industrial-pod-v1", tmp_path / "two",
                     dataclasses.replace(SMALL, jobs=2))
     # Only the setting itself differs.
     assert _same(dataclasses.replace(two, settings=SMALL).to_dict(), one.to_dict()) == []
@@ -237,7 +237,7 @@ def test_worker_processes_give_the_same_results(tmp_path: Path) -> None:
 
 
 def test_skipped_parts_are_said_so(tmp_path: Path) -> None:
-    found = run_study("industrial-pod", tmp_path / "out", dataclasses.replace(
+    found = run_study("industrial-pod-v1", tmp_path / "out", dataclasses.replace(
         SMALL, profiles=("constant",), skip=frozenset({"figures", "nonlinear", "verification"})))
     assert found.verification is None
     assert found.verification_skipped == "skipped by the study's settings"
@@ -250,7 +250,7 @@ def test_bad_input_writes_nothing(tmp_path: Path) -> None:
     from podsim.design import dumps, load
 
     broken = tmp_path / "broken.toml"
-    broken.write_text(dumps(load("industrial-pod")).replace("nominal_gap = 0.001\n",
+    broken.write_text(dumps(load("industrial-pod-v1")).replace("nominal_gap = 0.001\n",
                                                              'nominal_gap = "3 kg"\n', 1))
     with pytest.raises(DesignError, match="nominal_gap"):
         run_study(broken, tmp_path / "never")
@@ -258,8 +258,8 @@ def test_bad_input_writes_nothing(tmp_path: Path) -> None:
     afile = tmp_path / "afile"
     afile.write_text("keep me", encoding="utf-8")
     with pytest.raises(ArgumentError, match="not a folder"):  # an argument, not the design
-        run_study("industrial-pod", afile, SMALL)
+        run_study("industrial-pod-v1", afile, SMALL)
     assert afile.read_text(encoding="utf-8") == "keep me"
     with pytest.raises(ArgumentError, match="settings"):
-        run_study("industrial-pod", tmp_path / "never", {"jobs": 2})  # type: ignore[arg-type]
+        run_study("industrial-pod-v1", tmp_path / "never", {"jobs": 2})  # type: ignore[arg-type]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile", "broken.toml"]

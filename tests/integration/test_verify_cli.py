@@ -32,7 +32,7 @@ def test_json_table_passes_the_targets(app: typer.Typer, args: tuple[str, ...]) 
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     assert data["passed"] is True
-    assert data["design"]["name"] == (args[0] if args else "industrial-pod")
+    assert data["design"]["name"] == (args[0] if args else "industrial-pod-v1")
     assert len(data["design"]["sha256"]) == 64
     assert data["model"] == (args[2] if args else "3dof")
     assert len(data["modes"]) == len(data["dofs"])

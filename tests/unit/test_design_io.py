@@ -33,7 +33,7 @@ def _fields(exc: pytest.ExceptionInfo[DesignError]) -> list[str]:
 
 
 def test_preset_is_an_intent_with_a_note_for_every_input(intent: Intent) -> None:
-    assert intent.name == "industrial-pod"
+    assert intent.name == "industrial-pod-v1"
     assert intent.vehicle.mass == 26000.0
     assert intent.cushions.count == 20
     # The preset's promise: every value carries its source or reason.

@@ -40,7 +40,7 @@ G = 9.80665
 def runs() -> dict[str, xr.Dataset]:
     """A linear run and a nonlinear one that touches down (NaN rows after it), on one grid:
     1 s at 10 ms of the 7-DOF model braking at a constant 0.5 g, and an accelerating S-curve."""
-    eq = solve_equilibrium("industrial-pod")
+    eq = solve_equilibrium("industrial-pod-v1")
     lin = build(eq, "7dof")
     brake = mv.constant(0.5 * G, 10.0, braking=True)
     return {
@@ -196,7 +196,7 @@ def test_bad_choices_name_the_argument(runs: dict[str, xr.Dataset], tmp_path: Pa
 
 def test_runs_of_other_grids_or_none_are_refused(runs: dict[str, xr.Dataset],
                                                  tmp_path: Path) -> None:
-    other = simulate(build(solve_equilibrium("industrial-pod"), "7dof"),
+    other = simulate(build(solve_equilibrium("industrial-pod-v1"), "7dof"),
                      mv.constant(0.5 * G, 10.0), t_end=1.0, dt=0.02)
     with pytest.raises(ArgumentError, match="time grid"):
         write_results({"a": runs["linear-brake"], "b": other}, tmp_path / "x.nc", keep="full")

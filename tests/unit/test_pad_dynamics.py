@@ -88,7 +88,7 @@ def test_cushion_option_is_checked() -> None:
     from podsim import api
     from podsim.models.views import build
 
-    eq = api.solve_equilibrium("industrial-pod")
+    eq = api.solve_equilibrium("industrial-pod-v1")
     with pytest.raises(ArgumentError, match="cushions"):
         build(eq, "3dof", cushions="static")
     with pytest.raises(ArgumentError, match="cushions"):

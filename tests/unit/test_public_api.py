@@ -79,15 +79,15 @@ def test_modes_and_simulate_name_what_they_want() -> None:
     with pytest.raises(TypeError, match="LinearModel"):
         podsim.modes(3.5)
     with pytest.raises(TypeError, match="Profile"):
-        podsim.simulate("industrial-pod", "constant")
+        podsim.simulate("industrial-pod-v1", "constant")
 
 
 def test_functions_accept_every_natural_form_of_a_design() -> None:
-    design = podsim.size("industrial-pod")
-    intent = podsim.load("industrial-pod")
+    design = podsim.size("industrial-pod-v1")
+    intent = podsim.load("industrial-pod-v1")
     preset_file = Path(podsim.__file__).parent / "design" / "presets" / "industrial-pod.toml"
     trims = {podsim.solve_equilibrium(src).pitch
-             for src in ("industrial-pod", preset_file, os.fspath(preset_file), intent, design)}
+             for src in ("industrial-pod-v1", preset_file, os.fspath(preset_file), intent, design)}
     assert len(trims) == 1  # the same pod, however it is named
     eq = podsim.solve_equilibrium(design)
     assert podsim.linear_model(eq, "3dof").K.shape == (3, 3)

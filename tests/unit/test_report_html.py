@@ -55,7 +55,7 @@ def _run(name: str, mean: float, peak: float, dynamic: float, settling: float | 
         growing_modes=[], name=name, direction=direction,
         profile=profile, mean_accel=mean, duration=10.0, peak_accel=2 * mean,
         max_jerk=float("inf"), breakpoints=[0.0, 10.0], profile_settings={},
-        design="industrial-pod", design_sha256="0" * 64, model="7dof", nonlinear=False,
+        design="industrial-pod-v1", design_sha256="0" * 64, model="7dof", nonlinear=False,
         solver="exact", t_end=15.0, touchdown_free_mean_accel=None, limiting_element=None)
 
 
@@ -63,7 +63,7 @@ def _verification() -> Verification:
     row = ModeRow(1, False, "pure roll", 3.28006, 3.28007, 3.28006, 3.0e-6, 0.0, 0.9999991,
                   1.0, 1, 1)
     check = Check("frequency, ours vs MuJoCo (relative)", 3.0e-6, 0.005, True)
-    return Verification("industrial-pod", "0" * 64, "3dof", ["heave", "pitch", "roll"], [row],
+    return Verification("industrial-pod-v1", "0" * 64, "3dof", ["heave", "pitch", "roll"], [row],
                         {}, {"shift": {}}, None, [check], {"mujoco": "test"})
 
 
@@ -75,7 +75,7 @@ def summary(design: Design, intent: Intent) -> StudySummary:
                  0.0234567, cut_off=("body_surge",)),
             _run("braking-cruise", 0.0, 0.0, 0.0, 0.0, 7.4076e-4, 0.0248848)]
     return StudySummary(
-        design=DesignInfo(design.name, design_hash(design), "industrial-pod"),
+        design=DesignInfo(design.name, design_hash(design), "industrial-pod-v1"),
         podsim_version="9.8.7", settings=StudySettings(), sizing=report(design, intent),
         equilibrium=eq, stiffness=tables.stiffness_rows(models["7dof"]),
         modes={v: modes(m) for v, m in models.items()}, maneuvers=runs,
@@ -167,7 +167,7 @@ def test_text_from_the_results_is_escaped(page: str) -> None:
 def test_provenance_has_no_date_and_the_output_is_reproducible(
         summary: StudySummary, figures: dict[str, bytes], page: str) -> None:
     text = section_text(page, "provenance")
-    assert "9.8.7" in text and summary.design.sha256 in text and "industrial-pod" in text
+    assert "9.8.7" in text and summary.design.sha256 in text and "industrial-pod-v1" in text
     assert "3dof, 7dof" in text and "exact" in text  # models and time solver
     assert not re.search(r"\b20\d\d-\d\d-\d\d\b", page)
     assert render_html(summary, figures,

@@ -16,7 +16,7 @@ from podsim.models.scope import scope
 
 @pytest.fixture(scope="module")
 def models() -> dict[str, LinearModel]:
-    eq = api.solve_equilibrium("industrial-pod")
+    eq = api.solve_equilibrium("industrial-pod-v1")
     return {view: api.linear_model(eq, view) for view in ("3dof", "4dof", "7dof")}
 
 
@@ -60,7 +60,7 @@ def test_run_record_carries_provenance(models: dict[str, LinearModel]) -> None:
     profile = mv.constant(1.0, 1.0)
     ds = api.simulate(models["3dof"], profile, dt=0.01)
     data = runinfo.run_record(ds, entry(ds, profile))
-    assert data["design"]["name"] == "industrial-pod" and len(data["design"]["sha256"]) == 64
+    assert data["design"]["name"] == "industrial-pod-v1" and len(data["design"]["sha256"]) == 64
     assert data["podsim_version"] and data["settings"]["solver"] == "exact"
     assert data["maneuver"]["name"] == "accelerating-constant"
     assert isinstance(data["warnings"], list)

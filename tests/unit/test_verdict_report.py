@@ -25,8 +25,8 @@ def _verdict(other: bool) -> Verdict:
             Measured("tube_clearance", "pod", 0.08, "body in the tube")]
     twin = [Measured("cushion_gap", "braking-constant", 0.41, "")] if other else None
     return judge(mine, {n: crit[n] for n in ("cushion_gap", "load_reserve", "tube_clearance")},
-                 design="industrial-pod", other=twin,
-                 other_name="industrial-pod-cfd" if other else None)
+                 design="industrial-pod-v1", other=twin,
+                 other_name="industrial-pod-v1-cfd" if other else None)
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +48,7 @@ def test_the_html_report_opens_with_the_verdict_in_colour(summary: StudySummary)
     assert "cushion load reserve (largest lift / load): 1.03 is below the limit 1.3" in first
     assert '<td class="verdict fails">FAIL</td>' in first
     assert '<td class="verdict holds">pass</td>' in first
-    assert "industrial-pod-cfd" in first and "other law" in first
+    assert "industrial-pod-v1-cfd" in first and "other law" in first
     assert ("These checks change their result under the other law: smallest cushion gap / "
             "trim gap (nonlinear maneuver), braking-constant.") in first
     assert "MODEL.md §12" in first  # the criteria's sources

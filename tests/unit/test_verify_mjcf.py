@@ -18,7 +18,7 @@ mujoco = pytest.importorskip("mujoco", reason="MuJoCo is the 'verify' extra (pod
 
 from podsim.verify import mujoco_model as mm  # noqa: E402  (needs mujoco)
 
-DESIGNS = ["industrial-pod", "asymmetric-pod"]
+DESIGNS = ["industrial-pod-v1", "asymmetric-pod"]
 
 
 @pytest.fixture(scope="module", params=DESIGNS)

@@ -8,7 +8,7 @@ from functools import cache
 from podsim.api import explicit as load_explicit
 from podsim.equilibrium import Equilibrium, solve
 
-CASES = [(d, v) for d in ("industrial-pod", "asymmetric-pod") for v in ("3dof", "7dof")]
+CASES = [(d, v) for d in ("industrial-pod-v1", "asymmetric-pod") for v in ("3dof", "7dof")]
 
 
 @cache

@@ -20,7 +20,7 @@ from podsim.sizing import size
 
 @pytest.fixture(scope="module")
 def cfd_design() -> Design:
-    intent = load("industrial-pod-cfd")
+    intent = load("industrial-pod-v1-cfd")
     assert isinstance(intent, Intent)
     return size(intent)
 

@@ -21,7 +21,7 @@ SKIDS = {"protrusion": "0.5 mm", "stiffness": 7e8, "exponent": 1.0, "restitution
 
 @pytest.fixture(scope="module")
 def design():  # type: ignore[no-untyped-def]
-    return size("industrial-pod").replace({"skids": SKIDS})
+    return size("industrial-pod-v1").replace({"skids": SKIDS})
 
 
 @pytest.mark.slow
@@ -55,7 +55,7 @@ def test_braking_continues_through_touchdown(design) -> None:  # type: ignore[no
     the first touchdown (~0.05 s) and the first impacts; the contact makes the stiff solver
     slow, so the run is no longer than that."""
     brake = mv.constant(0.5 * G0, 10.0, braking=True)
-    bare = simulate(build_nonlinear(size("industrial-pod"), "3dof"), brake, t_end=0.1, dt=1e-3)
+    bare = simulate(build_nonlinear(size("industrial-pod-v1"), "3dof"), brake, t_end=0.1, dt=1e-3)
     assert np.isfinite(bare.attrs["touchdown_time_s"])
     model = build_nonlinear(design, "3dof")
     ds = with_contact(simulate(model, brake, t_end=0.1, dt=1e-3), model)
@@ -82,10 +82,10 @@ def test_skid_rules(design) -> None:  # type: ignore[no-untyped-def]
     with pytest.raises(DesignError) as info:
         build_nonlinear(deep, "3dof")
     assert "at the trim" in str(info.value)
-    assert size("industrial-pod").skids is None
+    assert size("industrial-pod-v1").skids is None
 
 
 def test_without_skids_a_low_start_speed_has_no_rest(design) -> None:  # type: ignore[no-untyped-def]
-    bare = size("industrial-pod")
+    bare = size("industrial-pod-v1")
     with pytest.raises(SolverError):
         build_nonlinear(bare, "3dof", start_speed=5.0).rest_state()

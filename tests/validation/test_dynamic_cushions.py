@@ -49,7 +49,7 @@ S_GRID = np.concatenate([1j * np.logspace(-2, 4, 25), -3.0 + 1j * np.logspace(-1
 
 
 def _intent(changes: dict[str, object]) -> Design:
-    intent = load("industrial-pod")
+    intent = load("industrial-pod-v1")
     return size(replaced(intent, changes))
 
 

@@ -15,7 +15,7 @@ from podsim.core.errors import ArgumentError
 
 @pytest.fixture(scope="module")
 def design():  # type: ignore[no-untyped-def]
-    return size("industrial-pod")
+    return size("industrial-pod-v1")
 
 
 @pytest.fixture(scope="module")

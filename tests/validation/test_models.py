@@ -25,11 +25,11 @@ from podsim.models.kinematics import geometric_stiffness
 from podsim.models.views import VIEWS, build
 
 
-@pytest.fixture(scope="module", params=["industrial-pod", "asymmetric-pod"])
+@pytest.fixture(scope="module", params=["industrial-pod-v1", "asymmetric-pod"])
 def eq(request: pytest.FixtureRequest, design: Design) -> Equilibrium:
     """Both presets: the asymmetric one (CG off-centre in x and y, unequal modules, uneven
     cushion spacing) makes sure agreement is not an accident of symmetry."""
-    if request.param == "industrial-pod":
+    if request.param == "industrial-pod-v1":
         return solve(design)
     other = load(request.param)
     assert isinstance(other, Design)

@@ -18,7 +18,7 @@ MOUNT = {"mass": 40.0, "stiffness": 2e7, "damping": 2e4}
 
 
 def mounted(mount: dict) -> object:
-    design = size("industrial-pod").replace({"pads.main.mount": mount})
+    design = size("industrial-pod-v1").replace({"pads.main.mount": mount})
     return solve(design)
 
 
@@ -71,7 +71,7 @@ def test_a_stiff_light_mount_is_the_rigid_pad() -> None:
     modes sit far above (> 1 kHz)."""
     model = build_nonlinear(mounted({"mass": 1.0, "stiffness": 1e11, "damping": 0.0}),
                             "3dof", tabulated=False)
-    rigid = build_nonlinear(equilibrium("industrial-pod"), "3dof", tabulated=False).linear
+    rigid = build_nonlinear(equilibrium("industrial-pod-v1"), "3dof", tabulated=False).linear
     f_ext = np.sqrt(sla.eigh(model.linear.K, model.linear.M, eigvals_only=True)) / (2 * np.pi)
     f_rig = np.sqrt(sla.eigh(rigid.K, rigid.M, eigvals_only=True)) / (2 * np.pi)
     np.testing.assert_allclose(f_ext[:3], f_rig, rtol=5e-4)
@@ -79,6 +79,6 @@ def test_a_stiff_light_mount_is_the_rigid_pad() -> None:
 
 
 def test_without_mounts_the_view_is_unchanged() -> None:
-    eq = equilibrium("industrial-pod")
+    eq = equilibrium("industrial-pod-v1")
     model = build_nonlinear(eq, "3dof")
     assert model.pads == [] and model.linear.labels == ["heave", "pitch", "roll"]

@@ -104,7 +104,7 @@ def test_3dof_pitch_moment_is_the_thrust_line_at_the_interface() -> None:
     """Industrial pod: m_tot = 26 t, CG 0.9 m above the cushion faces, the array faces in
     that plane: M = -26,000 x 0.9 = -23,400 N m per m/s^2 (-229.5 kN m per g), 1.5 times the
     -15,600 N m of a thrust line at the 0.3 m link attachment."""
-    eq = equilibrium("industrial-pod")
+    eq = equilibrium("industrial-pod-v1")
     model = build(eq, "3dof", geometric=False)
     moment = _hand_moment(eq)
     assert model.b[model.index("pitch")] == pytest.approx(moment, rel=REL)
@@ -119,7 +119,7 @@ def test_3dof_quasi_static_pitch_is_the_hand_balance() -> None:
     """theta = M a / K_pitch with K_pitch = K_tt - K_zt^2 / K_zz, all written out; the view's
     K q = b a gives the same heave and pitch (measured -1.28e-4 rad at 0.5 g: the nose
     cushions, 9.6 m ahead, close by 1.2 mm, more than their 1 mm gap)."""
-    eq = equilibrium("industrial-pod")
+    eq = equilibrium("industrial-pod-v1")
     model = build(eq, "3dof", geometric=False)
     q = np.linalg.solve(model.K, model.b * A)
     z, theta = _hand_pitch(eq)
@@ -136,7 +136,7 @@ def test_7dof_quasi_static_body_pitch_through_the_links() -> None:
     balance: the same body pitch, and each module sinks by its link's share of the
     attachment's motion, z_m = k_l dz_att / (k_l + sum k_m) (link and EDS springs in series).
     The surge is the rigid mode (b has no component along it): least squares fixes it."""
-    eq = equilibrium("industrial-pod")
+    eq = equilibrium("industrial-pod-v1")
     model = build(eq, "7dof", geometric=False)
     q = np.linalg.lstsq(model.K, model.b * A, rcond=None)[0]
     z, theta = _hand_pitch(eq)
@@ -154,7 +154,7 @@ def test_7dof_quasi_static_body_pitch_through_the_links() -> None:
     assert model.b[model.index("body_pitch")] == pytest.approx(-26000.0 * 0.3, rel=1e-9)
 
 
-@pytest.mark.parametrize("name", ["industrial-pod", "asymmetric-pod"])
+@pytest.mark.parametrize("name", ["industrial-pod-v1", "asymmetric-pod"])
 @pytest.mark.parametrize("view", ["3dof", "7dof"])
 def test_b_is_the_inertial_loads_plus_the_drive_at_the_interfaces(name: str, view: str
                                                                    ) -> None:
@@ -181,7 +181,7 @@ def test_raising_the_links_no_longer_removes_the_moment() -> None:
     """Raising both link attachments by 0.3 m changed the old 3-DOF moment by m_tot x 0.3;
     now only the CG moves (the modules' mass rises with the attachments):
     Delta b_pitch = -sum m_mod x 0.3 exactly, the interface stays where the arrays are."""
-    eq = equilibrium("industrial-pod")
+    eq = equilibrium("industrial-pod-v1")
     d = eq.design
     raised = d.replace({f"modules[{i}].z": m.z + 0.3 for i, m in enumerate(d.modules)})
     before = build(eq, "3dof").b[1]

@@ -79,7 +79,7 @@ def test_rigid_surge_is_a_rigid_translation_in_mujoco() -> None:
     """The force-driven 7-DOF view has one zero-frequency mode: body and both modules surging
     together. MuJoCo has exactly one mode with omega^2 <= 1e-9 max omega^2, and it is that
     translation (MAC 1 to round-off)."""
-    for name in ("industrial-pod", "asymmetric-pod"):
+    for name in ("industrial-pod-v1", "asymmetric-pod"):
         pod = mm.build(describe(equilibrium(name), "7dof"))
         mj = mm.modes(pod)
         assert int(np.sum(mj.rigid)) == 1
@@ -95,7 +95,7 @@ def test_geometric_stiffness_is_what_mujoco_sees() -> None:
     them (``static_loads=False``) it matches ``geometric=False``. The two differ by 1.2 % in
     the roll frequency of the default pod (docs/model-notes.md), 100 times the MuJoCo
     tolerance used here (1e-4: measured <= 1e-6), so the test tells them apart."""
-    eq = equilibrium("industrial-pod")
+    eq = equilibrium("industrial-pod-v1")
     desc = describe(eq, "3dof")
     loaded = mm.modes(mm.build(desc)).frequencies_hz
     plain = mm.modes(mm.build(desc, mm.MujocoSettings(static_loads=False))).frequencies_hz

@@ -146,7 +146,7 @@ def test_without_static_loads_it_is_the_plain_form() -> None:
     """With g = 0 and every preload 0 the derivation has no geometric stiffness: it equals
     ``build(..., geometric=False)`` (MODEL.md §7's plain sum k J^T J), and differs from the
     default by the 2.3 % of the roll stiffness the preloads take away."""
-    eq = equilibrium("industrial-pod")
+    eq = equilibrium("industrial-pod-v1")
     desc = describe(eq, "3dof")
     _, _, k_plain, _ = symbolic.for_design(desc, static_loads=False).evaluate()
     plain = build(eq, "3dof", geometric=False).K

@@ -58,7 +58,7 @@ def case_cmd(
     level: LevelOpt = 1,
     iterations: Annotated[int, typer.Option(
         "--iterations", help="Solver iterations at most (0: the case's default).")] = 0,
-    design: DesignOpt = "industrial-pod",
+    design: DesignOpt = "industrial-pod-v1",
     jobs: JobsOpt = 1,
     out_path: OutOpt = None,
     as_json: JsonOpt = False,
@@ -125,7 +125,7 @@ def map_cmd(
     level: LevelOpt = 1,
     degree: Annotated[int, typer.Option("--degree", help="Degree 1-4 of the polynomial fit "
                                                          "of ln F.")] = 2,
-    design: DesignOpt = "industrial-pod",
+    design: DesignOpt = "industrial-pod-v1",
     jobs: JobsOpt = 2,
     out_path: OutOpt = None,
     as_json: JsonOpt = False,

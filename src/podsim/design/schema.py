@@ -179,7 +179,8 @@ class MapGeometry(Strict):
 
     The table is either given inline (``points``) or named (``table``): a map shipped with
     podsim from its own OpenFOAM runs (``"cfd-circle"``: the paper's circular plenum cushion
-    with its 120 mm inlet, ``"cfd-circle-60"``: the same cushion with a 60 mm inlet,
+    with its 120 mm inlet, ``"cfd-circle-60"`` and ``"cfd-circle-50"``: the same cushion
+    with a 60 mm and a 50 mm inlet (the latter the reference pod's),
     ``"cfd-film"``: the centrally fed thin film; :mod:`podsim.cfd.studies.liftmap`), fitted at
     ``degree`` and valid at the tube pressure it was computed for.
     """
@@ -190,7 +191,7 @@ class MapGeometry(Strict):
     points: (
         list[Annotated[list[float], Field(min_length=3, max_length=3)]] | None
     ) = Field(default=None, min_length=6)
-    table: Literal["cfd-circle", "cfd-circle-60", "cfd-film"] | None = None
+    table: Literal["cfd-circle", "cfd-circle-60", "cfd-circle-50", "cfd-film"] | None = None
     degree: Annotated[StrictInt, Ge(1), Le(4)]
     #: A map carries no volume information, so its damping must be stated [N s/m].
     damping: NonNegDamping

@@ -38,7 +38,9 @@ if TYPE_CHECKING:
 
 #: The built-in presets that have a twin with the other cushion law (the same pod and cushion,
 #: its lift from podsim's OpenFOAM lift map instead of the reduced-order network).
-CUSHION_TWINS = {"industrial-pod": "industrial-pod-cfd", "industrial-pod-cfd": "industrial-pod"}
+CUSHION_TWINS = {"industrial-pod": "industrial-pod-cfd", "industrial-pod-cfd": "industrial-pod",
+                 "industrial-pod-v1": "industrial-pod-v1-cfd",
+                 "industrial-pod-v1-cfd": "industrial-pod-v1"}
 #: The criteria that read the nonlinear maneuvers.
 MANEUVER_CRITERIA = ("cushion_gap", "magnet_gap")
 #: The directions and profiles of the verdict's maneuvers.

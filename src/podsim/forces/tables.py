@@ -16,7 +16,7 @@ from podsim.forces.cushion_map import CushionMap
 
 #: Name a design uses -> file in ``podsim/forces/data``.
 SHIPPED = {"cfd-circle": "circle_map.json", "cfd-circle-60": "circle60_map.json",
-           "cfd-film": "film_map.json"}
+           "cfd-circle-50": "circle50_map.json", "cfd-film": "film_map.json"}
 
 
 def data_file(name: str) -> Any:

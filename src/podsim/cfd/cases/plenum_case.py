@@ -63,7 +63,7 @@ _OPTIONAL_DEFAULTS: dict[str, Any] = {
 class PlenumCase(_Axisym):
     """The paper's plenum cushion as an axisymmetric wedge (see the module docstring).
 
-    Geometry [m] defaults to the industrial-pod pad (presets/industrial-pod.toml);
+    Geometry [m] defaults to the pad of the first reference pod (presets/industrial-pod-v1.toml);
     ``plate_thickness``, ``inlet_length``, ``dump_length`` and ``axis_radius`` (a slip rod
     that keeps the wedge free of collapsed cells) are CFD-only choices. ``level`` doubles every
     cell count per step (level 1: 1,238 cells). The initial field comes from

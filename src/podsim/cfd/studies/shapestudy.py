@@ -5,8 +5,9 @@ Two operating points, both with every parameter equal across shapes except the p
 * ``validation`` - cushion.md A4: recess at p_r = 3 kPa, tube 1 kPa, h = 0.5 mm, area
   pi 0.4^2, r0 = 0.02 m, no slip. Low exit Mach, Kn = 0.013: the Reynolds model is valid here
   (and matches OpenFOAM; :func:`openfoam_validation`).
-* ``design`` - the industrial pod's pad (preset ``industrial-pod``, sized): area of the 0.6 m
-  body, tube 100 Pa, gap = nominal gap (1 mm), supply = the sized supply pressure (~9.6 kPa).
+* ``design`` - the pad of the paper's pod as podsim first built it (preset
+  ``industrial-pod-v1``, sized): area of the 0.6 m body, tube 100 Pa, gap = nominal gap
+  (1 mm), supply = the sized supply pressure (~9.6 kPa).
   Two models: (a) the Reynolds film fed from p_s through the ROM's inlet orifice (120 mm,
   C = 0.61) into a recess of the inlet's radius, with slip and the choked-exit closure - the
   film exit chokes and Re* > 1, so this is outside the viscous model's validity and shown for
@@ -111,12 +112,12 @@ def validation_point(cells: int = 300) -> StudyPoint:
 def design_point(
     cells: int = 300, pressure: float | None = None, gap: float | None = None
 ) -> StudyPoint:
-    """The sized industrial-pod pad (see the module docstring); ``pressure``/``gap`` override."""
+    """The sized industrial-pod-v1 pad (see the module docstring); ``pressure``/``gap`` override."""
     from podsim.design import load
     from podsim.design.schema import PlenumPadSpec
     from podsim.sizing import size
 
-    intent = load("industrial-pod")
+    intent = load("industrial-pod-v1")
     design = size(intent)  # type: ignore[arg-type]
     pad = design.pads["main"]
     if not isinstance(pad, PlenumPadSpec):
