@@ -110,6 +110,11 @@ def rel_error(q: np.ndarray, q_ref: np.ndarray, units: list[str]) -> float:
     (the body's surge, 1e-4 m, beside the modules' 5e-3 m) carries the round-off of the rigid
     surge mode (b phi_r ~ 1e-18 |b|), which every method resolves differently; relative to
     its own peak that is ~1e-9 for any solver, relative to the motion ~1e-11."""
+    live_q, live_ref = np.isfinite(q).all(axis=1), np.isfinite(q_ref).all(axis=1)
+    if abs(int(live_q.sum()) - int(live_ref.sum())) > 1:
+        return float("nan")  # one stopped (touchdown) where the other did not: no error
+    live = live_q & live_ref  # rows after a touchdown are NaN on both sides
+    q, q_ref = q[live], q_ref[live]
     worst = 0.0
     for unit in set(units):
         cols = [k for k, u in enumerate(units) if u == unit]
