@@ -29,14 +29,14 @@ run: :func:`rel_error`.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.integrate import solve_ivp
-
 from common import Row, Side, interleaved, speedup, unavailable
+from scipy.integrate import solve_ivp
 
 PROFILES = ("constant", "linear", "scurve")
 RTOL = 1e-8
@@ -83,7 +83,7 @@ def reference(model: Any, profile: Any, times: np.ndarray) -> tuple[np.ndarray, 
     q = np.empty((times.size, n))
     q[0] = 0.0
     n_e = n - r
-    for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
+    for t0, t1 in itertools.pairwise(edges):
         a0 = float(profile.accel(t0, side="right"))
         a1 = float(profile.accel(t1, side="left"))
         slope = (a1 - a0) / (t1 - t0)
@@ -133,7 +133,7 @@ def ivp(a_mat: np.ndarray, b_vec: np.ndarray, profile: Any, times: np.ndarray, m
     out[0] = 0.0
     x = np.zeros(a_mat.shape[0])
     jac = a_mat if method != "RK45" else None
-    for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
+    for t0, t1 in itertools.pairwise(edges):
         a0 = float(profile.accel(t0, side="right"))
         slope = (float(profile.accel(t1, side="left")) - a0) / (t1 - t0)
 
@@ -178,7 +178,7 @@ def rows(quick: bool) -> list[Row]:
     model = podsim.linear_model("industrial-pod", "7dof")
     a_mat, b_vec = model.state_space()
     n = model.size
-    t_end, dt = (0.05, 1e-3) if quick else (DEFAULT.t_end, 1e-3)
+    t_end, dt = (0.02, 1e-3) if quick else (DEFAULT.t_end, 1e-3)
     times = np.linspace(0.0, t_end, round(t_end / dt) + 1)
     repeat = 1 if quick else 3
     out: list[Row] = []
@@ -187,7 +187,8 @@ def rows(quick: bool) -> list[Row]:
         q_ref, diag = reference(model, profile, times)
         results: dict[str, np.ndarray] = {}
 
-        def keep(name: str, func: Callable[[], np.ndarray]) -> Callable[[], None]:
+        def keep(name: str, func: Callable[[], np.ndarray],
+                 results: dict[str, np.ndarray] = results) -> Callable[[], None]:
             def call() -> None:
                 results[name] = func()
             return call
@@ -209,7 +210,8 @@ def rows(quick: bool) -> list[Row]:
         acc = ("max |q - q_ref| / peak over excited DOFs; q_ref closed-form modal "
                f"(cond V {diag['cond_V']:.2g}, invariance {diag['invariance_residual']:.1e})")
 
-        def side(k: str, label: str) -> Side:
+        def side(k: str, label: str, timing: dict[str, Any] = timing,
+                 err: dict[str, float] = err) -> Side:
             return Side(label, timing[k]["wall_s"], timing[k]["cpu_s"], err[k])
 
         cand = side("podsim", "podsim.simulate (exact)")

@@ -19,13 +19,13 @@ as :func:`lti.rel_error` measures it (per DOF unit, relative to the peak).
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
-from scipy.integrate import solve_ivp
-
 from common import Row, Side, speedup, timed
 from lti import rel_error
+from scipy.integrate import solve_ivp
 
 RTOL, ATOL = 1e-9, 1e-15
 REF_RTOL = 1e-12
@@ -116,7 +116,7 @@ def plain(rhs: PlainRHS, profile: Any, times: np.ndarray, method: str,
 
     event.terminal = True  # type: ignore[attr-defined]
     event.direction = -1  # type: ignore[attr-defined]
-    for t0, t1 in zip(edges[:-1], edges[1:], strict=True):
+    for t0, t1 in itertools.pairwise(edges):
         a0 = float(profile.accel(t0, side="right"))
         slope = (float(profile.accel(t1, side="left")) - a0) / (t1 - t0)
 
@@ -144,7 +144,7 @@ def rows(quick: bool) -> list[Row]:
     eq = podsim.solve_equilibrium("industrial-pod")
     model = podsim.nonlinear_model(eq, "7dof")
     rhs = PlainRHS(model, eq)
-    t_end, dt = (0.01, 1e-3) if quick else (DEFAULT.t_end, 1e-3)
+    t_end, dt = (0.003, 1e-3) if quick else (DEFAULT.t_end, 1e-3)
     times = np.linspace(0.0, t_end, round(t_end / dt) + 1)
     units = model.linear.units
     out: list[Row] = []

@@ -14,8 +14,14 @@ Two tables (docs/benchmarks.md says how to read them):
   (one vectorised evaluation of the design's 20 cushions, the unit of work of every force
   balance), so the numbers compare across machines.
 
+* **Targets** (rows (a) to (g), one module each beside this file: lti, batch, nonlinear,
+  this file's compute table for (d), scaling, study, suite): every row a ratio or a measure
+  against a baseline measured in the same run, with the accuracy of both sides, the target,
+  pass/miss and the machine's load average when it ran.
+
 Results go to ``--out`` (default ``benchmarks/results.json`` for a full run, nothing for
-``--quick``) and a Markdown table to stdout.
+``--quick``) and the Markdown tables to stdout. ``--quick`` runs every row at tiny sizes as a
+smoke test (no verdicts); ``--suite`` adds (g), the test suite in a fresh clone (minutes).
 """
 
 from __future__ import annotations
@@ -36,6 +42,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # the row modules beside this file
+from common import loadavg
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -183,6 +192,8 @@ def compute(quick: bool) -> dict[str, Any]:
         "size(intent)": lambda: size(intent),  # type: ignore[arg-type]
         "design.replace(operating.speed)": lambda: design.replace({"operating.speed": 300.0}),
         "equilibrium.solve(design)": lambda: solve(design),
+        "build(eq, '3dof')": lambda: build(eq, "3dof"),
+        "build(eq, '4dof')": lambda: build(eq, "4dof"),
         "build(eq, '7dof')": lambda: build(eq, "7dof"),
         "modes(7dof model)": lambda: modes(model7),
         # A study maneuver: 15 s at 1 ms on the 7-DOF model, exact (expm first-order hold).
@@ -250,7 +261,71 @@ def storage(quick: bool) -> dict[str, Any]:
             "in_memory_MB": sum(ds.nbytes for ds in runs.values()) / 1e6, "files": rows}
 
 
+ITEMS = ("a", "b", "c", "d", "e", "f", "g")
+
+
+def model_rows(comp: dict[str, Any]) -> list[Any]:
+    """(d) assembly, equilibrium and modes as ratios to the cushion-evaluation baseline of
+    the compute table (no targets: they are the units the other costs are read in)."""
+    from common import Row, Side
+
+    base = Side(comp["baseline"], comp["baseline_s"])
+    names = ("size(intent)", "build(eq, '3dof')", "build(eq, '4dof')", "build(eq, '7dof')",
+             "equilibrium.solve(design)", "modes(7dof model)")
+    return [Row("d", name, Side(name, comp[name]["seconds"]), base,
+                comp[name]["ratio_to_baseline"], "x the baseline's time")
+            for name in names if name in comp]
+
+
+def targets(quick: bool, items: set[str], suite: bool, comp: dict[str, Any] | None,
+            previous: dict[str, Any] | None) -> list[dict[str, Any]]:
+    """Rows (a)-(g), judged; (g) carried over from ``previous`` when not run now."""
+    import batch
+    import lti
+    import nonlinear
+    import scaling
+    import study
+    import suite as suite_rows
+
+    makers: dict[str, Callable[[], list[Any]]] = {
+        "a": lambda: lti.rows(quick),
+        "b": lambda: batch.rows(quick),
+        "c": lambda: nonlinear.rows(quick),
+        "d": lambda: model_rows(comp) if comp else [],
+        "e": lambda: scaling.rows(quick),
+        "f": lambda: study.rows(quick, comp["baseline_s"] if comp else None),
+        "g": lambda: suite_rows.rows(quick, suite),
+    }
+    out: list[dict[str, Any]] = []
+    for item in ITEMS:
+        if item not in items:
+            continue
+        t0 = time.perf_counter()
+        made = [r.judge(quick).to_dict() for r in makers[item]()]
+        if item == "g" and not suite and previous:
+            old = [r for r in previous.get("rows", []) if r["item"] == "g"
+                   and r["status"] == "measured"]
+            if old:
+                for r in old:
+                    when = r.get("measured_at", "date not recorded")
+                    r["note"] = f"from an earlier run ({when}); {r['note']}".strip()
+                made = old
+        print(f"({item}) {time.perf_counter() - t0:.1f} s", file=sys.stderr)
+        out.extend(made)
+    return out
+
+
 def markdown(data: dict[str, Any]) -> str:
+    from common import markdown as target_table
+
+    top = ""
+    if data.get("rows"):
+        la = data["loadavg"]
+        top = (f"Targets ({'quick: tiny sizes, no verdicts; ' if data['quick'] else ''}"
+                f"load average {la['start'][0]:.2f} at the start, {la['end'][0]:.2f} at the "
+                f"end, {data['machine']['cpus']} CPUs)\n\n" + target_table(data["rows"]) + "\n")
+    if "startup" not in data:
+        return top + _compute_table(data["compute"])
     st = data["startup"]
     trees = list(st["rows"])
     both = "before" in trees
@@ -277,8 +352,11 @@ def markdown(data: dict[str, Any]) -> str:
     for name, row in sto["files"].items():
         read = f"{row['open_and_load_s']:.3f}" if "open_and_load_s" in row else "-"
         lines.append(f"| {name} | {row['MB']:.3f} | {row['write_s']:.3f} | {read} |")
-    comp = data["compute"]
-    lines += ["", f"Compute (in-process; baseline: {comp['baseline']}, "
+    return top + "\n".join(lines) + "\n\n" + _compute_table(data["compute"])
+
+
+def _compute_table(comp: dict[str, Any]) -> str:
+    lines = [f"Compute (in-process; baseline: {comp['baseline']}, "
               f"{comp['baseline_s'] * 1e6:.1f} us)", "",
               "| case | seconds | ratio to baseline |", "|---|---|---|"]
     for name, value in comp.items():
@@ -299,7 +377,17 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None,
                         help="JSON results file (default benchmarks/results.json; none with "
                              "--quick)")
+    parser.add_argument("--suite", action="store_true",
+                        help="also run (g): the test suite in a fresh clone (minutes); without "
+                             "it (g) is carried over from the results file when it has it")
+    parser.add_argument("--only", default=",".join(ITEMS),
+                        help="target rows to run, comma-separated (default: a,b,c,d,e,f,g)")
+    parser.add_argument("--targets-only", action="store_true",
+                        help="leave out the start-up and results-file tables")
     args = parser.parse_args()
+    items = {x.strip() for x in args.only.split(",") if x.strip()}
+    if not items <= set(ITEMS):
+        parser.error(f"--only: {args.only!r} must name rows from {', '.join(ITEMS)}")
     runs = 1 if args.quick else args.runs
     trees = {"after": ROOT / "src"}
     before_src = None if (args.quick or args.no_before) else _checkout(args.before)
@@ -309,21 +397,32 @@ def main() -> None:
     elif not (args.quick or args.no_before):
         note = f"commit {args.before} not in this clone's history: no 'before' column"
         print(note, file=sys.stderr)
+    out = args.out if args.out is not None else (None if args.quick else HERE / "results.json")
+    previous = None
+    if out is not None and out.exists():
+        try:
+            previous = json.loads(out.read_text(encoding="utf-8"))
+        except ValueError:
+            previous = None
+    load_start = loadavg()
     try:
         data: dict[str, Any] = {
             "machine": {"cpus": os.cpu_count(), "python": platform.python_version(),
                         "platform": platform.platform()},
+            "quick": args.quick,
             "before": None if before_src is None else args.before,
-            "startup": startup(trees, runs, 2 if args.quick else 5),
-            "storage": storage(args.quick),
-            "compute": compute(args.quick),
         }
+        if not args.targets_only:
+            data["startup"] = startup(trees, runs, 2 if args.quick else 5)
+            data["storage"] = storage(args.quick)
+        data["compute"] = compute(args.quick)
+        data["rows"] = targets(args.quick, items, args.suite, data["compute"], previous)
+        data["loadavg"] = {"start": load_start, "end": loadavg()}
     finally:
         if before_src is not None:
             shutil.rmtree(before_src.parent, ignore_errors=True)
     if note:
         data["note"] = note
-    out = args.out if args.out is not None else (None if args.quick else HERE / "results.json")
     if out is not None:
         out.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
     sys.stdout.write(markdown(data))

@@ -16,7 +16,6 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-
 from common import Row, Side, timed
 
 STEPS_TARGET = 1.1

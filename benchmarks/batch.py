@@ -1,0 +1,93 @@
+"""(b) Batch throughput and peak memory: 10,000 maneuvers on the 7-DOF industrial pod with
+``podsim.simulate_batch`` (per-run measures, no traces), jobs 1 and 2, against a loop of
+``podsim.simulate`` + ``podsim.measures`` (what a user writes without the batch call) timed
+on a subset and stated per maneuver.
+
+The maneuvers: constant, linear and S-curve profiles, accelerating and braking, with mean
+accelerations spread evenly over 0.1 g to 0.5 g, T = 10 s, 15 s at the model's default
+step. Each side runs in a fresh child process, so its peak resident memory (ru_maxrss, the
+child's own and the largest of its worker processes') is its own.
+
+Written against ``podsim.simulate_batch(models, profiles, t_end=None, dt=None, *,
+traces=False, jobs=1)`` with one model for every profile; where the tree has no
+``podsim.simulate_batch`` the row says so.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from common import Row, Side, child, unavailable
+
+TARGET_RATE = 2000.0
+TARGET_MB = 1024.0
+
+SETUP = """
+import json, time
+import numpy as np
+import podsim
+from podsim.maneuvers import DEFAULT, standard
+model = podsim.linear_model("industrial-pod", "7dof")
+kinds = [(k, b) for k in ("constant", "linear", "scurve") for b in (False, True)]
+means = np.linspace(0.1, 0.5, -(-COUNT // len(kinds))) * 9.80665
+profiles = [standard(k, float(m), DEFAULT.duration, b) for m in means for k, b in kinds][:COUNT]
+"""
+
+BATCH = SETUP + """
+if not hasattr(podsim, "simulate_batch"):
+    print(json.dumps({"available": False}))
+else:
+    t0 = time.perf_counter()
+    res = podsim.simulate_batch(model, profiles, t_end=T_END, traces=False, jobs=JOBS)
+    took = time.perf_counter() - t0
+    runs = int(res.sizes["run"]) if hasattr(res, "sizes") else len(profiles)
+    print(json.dumps({"available": True, "seconds": took, "runs": runs}))
+"""
+
+LOOP = SETUP + """
+podsim.measures(podsim.simulate(model, profiles[0], t_end=1.0))  # warm
+t0 = time.perf_counter()
+for p in profiles:
+    podsim.measures(podsim.simulate(model, p, t_end=T_END))
+print(json.dumps({"seconds": time.perf_counter() - t0, "runs": len(profiles)}))
+"""
+
+
+def rows(quick: bool) -> list[Row]:
+    import podsim
+
+    count, subset, t_end = (12, 2, 1.0) if quick else (10_000, 24, 15.0)
+    available = hasattr(podsim, "simulate_batch")
+    loop = child(LOOP.replace("COUNT", str(subset)).replace("T_END", str(t_end)))
+    per_run = loop["value"]["seconds"] / loop["value"]["runs"]
+    base = Side(f"loop of podsim.simulate + measures ({subset} runs, per-run time x "
+                f"{count})", per_run * count, extra={
+                    "subset_runs": subset, "subset_seconds": loop["value"]["seconds"],
+                    "rate_per_s": 1.0 / per_run, "peak_MB": loop["self_MB"]})
+    out: list[Row] = []
+    for jobs in (1, 2):
+        case = f"{count} maneuvers, 7-DOF, {t_end:g} s, jobs {jobs}"
+        if not available:
+            got: dict[str, Any] = {"value": {"available": False}}
+        else:
+            got = child(BATCH.replace("COUNT", str(count)).replace("JOBS", str(jobs))
+                        .replace("T_END", str(t_end)))
+        if not got["value"].get("available"):
+            for what, target in (("", ">= 2000/s"), (": peak memory", "< 1024 MB")):
+                row = unavailable("b", case + what, "not available in this tree "
+                                  "(no podsim.simulate_batch)", target)
+                row.baseline = base
+                out.append(row)
+            continue
+        seconds = got["value"]["seconds"]
+        rate = got["value"]["runs"] / seconds
+        peak = got["self_MB"] + (got["children_MB"] if jobs > 1 else 0.0)
+        cand = Side(f"podsim.simulate_batch jobs={jobs}", seconds, extra={
+            "rate_per_s": rate, "self_MB": got["self_MB"], "children_MB": got["children_MB"]})
+        out.append(Row("b", case, cand, base, rate, "maneuvers/s", TARGET_RATE, False,
+                       ">= 2000/s", note=f"{base.seconds / seconds:.3g}x the loop "
+                                         f"({1.0 / per_run:.3g}/s)"))
+        out.append(Row("b", case + ": peak memory", cand, base, peak, "MB", TARGET_MB, True,
+                       "< 1024 MB", note="ru_maxrss of the child, plus its largest worker's "
+                                         "with jobs 2 (an upper bound of the sum)"))
+    return out
