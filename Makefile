@@ -42,8 +42,14 @@ test: lint system-deps
 	$(BIN)/python -m pytest
 	$(BIN)/python benchmarks/run.py --quick > /dev/null
 
-bench: $(BIN)/.installed
-	$(BIN)/python benchmarks/run.py
+# The benchmarks (docs/benchmarks.md): benchmarks/results.json and results.md, the tables also
+# on the screen. BENCH_ARGS=--suite adds the test suite's time in a fresh clone (minutes).
+$(BIN)/.bench-installed: $(BIN)/.installed
+	$(BIN)/python -m pip install --quiet -e ".[bench]"
+	touch $@
+
+bench: $(BIN)/.bench-installed
+	$(BIN)/python benchmarks/run.py $(BENCH_ARGS)
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .mypy_cache .ruff_cache

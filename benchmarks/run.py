@@ -20,7 +20,7 @@ Two tables (docs/benchmarks.md says how to read them):
   pass/miss and the machine's load average when it ran.
 
 Results go to ``--out`` (default ``benchmarks/results.json`` for a full run, nothing for
-``--quick``) and the Markdown tables to stdout. ``--quick`` runs every row at tiny sizes as a
+``--quick``), the Markdown tables beside it (``results.md``) and to stdout. ``--quick`` runs every row at tiny sizes as a
 smoke test (no verdicts); ``--suite`` adds (g), the test suite in a fresh clone (minutes).
 """
 
@@ -423,9 +423,11 @@ def main() -> None:
             shutil.rmtree(before_src.parent, ignore_errors=True)
     if note:
         data["note"] = note
+    table = markdown(data)
     if out is not None:
         out.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
-    sys.stdout.write(markdown(data))
+        out.with_suffix(".md").write_text(table, encoding="utf-8")
+    sys.stdout.write(table)
 
 
 if __name__ == "__main__":
