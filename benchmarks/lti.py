@@ -22,9 +22,9 @@ mass-normalised undamped modes, checked to be an invariant subspace) diagonalise
 segment of a(t), at every output time directly from the segment's start (no step
 recursion): ``z(t0 + tau) = e^(lambda tau) z0 + beta (a0 tau phi1(lambda tau) + s tau^2
 phi2(lambda tau))``. The rigid mode follows ``eta'' = phi_r^T b a(t)`` in closed form. Its
-own accuracy is limited by the conditioning of V (stored) and by the rigid mode's round-off;
-against a direct matrix exponential from t = 0 it agrees to ~1e-10 of the peak. Error of a
-run: :func:`rel_error`.
+own accuracy is limited by the conditioning of V and the rigid mode's round-off; every run
+checks it against a direct matrix exponential from t = 0 at three instants of the first
+piece of a(t) (``expm_check``, ~1e-12 of the peak). Error of a run: :func:`rel_error`.
 """
 
 from __future__ import annotations
@@ -99,7 +99,27 @@ def reference(model: Any, profile: Any, times: np.ndarray) -> tuple[np.ndarray, 
         q_all = p_e @ pe.T + rig @ pr.T
         q[sel] = q_all[:-1]
         z, eta, eta_d = zt[-1], rig[-1], rig_d[-1]
-    return q, {"invariance_residual": invariance, "cond_V": float(np.linalg.cond(vec))}
+    return q, {"invariance_residual": invariance, "cond_V": float(np.linalg.cond(vec)),
+               "expm_check": _expm_check(a_mat, b_vec, profile, times, q, model.units)}
+
+
+def _expm_check(a_mat: np.ndarray, b_vec: np.ndarray, profile: Any, times: np.ndarray,
+                q: np.ndarray, units: list[str]) -> float:
+    """The reference against a direct matrix exponential from t = 0 (Van Loan's augmented
+    matrix, one expm per instant) at three instants of the first straight piece of a(t):
+    an independent check of the reference itself, in the units of :func:`rel_error`."""
+    knots = profile.breakpoints()
+    first = min([k for k in knots if k > times[0]] + [times[-1]])
+    picks = np.nonzero((times > 0) & (times <= first))[0]
+    picks = picks[np.linspace(0, picks.size - 1, min(3, picks.size)).astype(int)]
+    big = a_mat.shape[0]
+    a0 = float(profile.accel(0.0, side="right"))
+    slope = (float(profile.accel(first, side="left")) - a0) / (first - times[0])
+    z = np.zeros((big + 2, big + 2))
+    z[:big, :big], z[:big, big], z[big, big + 1] = a_mat, b_vec, 1.0
+    got = np.array([(sla.expm(z * times[k])[:big, big:] @ [a0, slope])[:q.shape[1]]
+                    for k in picks])
+    return rel_error(q[picks], got, units) if picks.size else float("nan")
 
 
 def rel_error(q: np.ndarray, q_ref: np.ndarray, units: list[str]) -> float:
@@ -208,7 +228,8 @@ def rows(quick: bool) -> list[Row]:
         err = {k: rel_error(v, q_ref, model.units) for k, v in results.items()}
         case = f"7-DOF {kind}, {t_end:g} s at {dt * 1e3:g} ms ({times.size} samples)"
         acc = ("max |q - q_ref| / peak over excited DOFs; q_ref closed-form modal "
-               f"(cond V {diag['cond_V']:.2g}, invariance {diag['invariance_residual']:.1e})")
+               f"(cond V {diag['cond_V']:.2g}, invariance {diag['invariance_residual']:.1e}, "
+               f"against a direct expm {diag['expm_check']:.1e})")
 
         def side(k: str, label: str, timing: dict[str, Any] = timing,
                  err: dict[str, float] = err) -> Side:

@@ -20,8 +20,9 @@ Two tables (docs/benchmarks.md says how to read them):
   pass/miss and the machine's load average when it ran.
 
 Results go to ``--out`` (default ``benchmarks/results.json`` for a full run, nothing for
-``--quick``), the Markdown tables beside it (``results.md``) and to stdout. ``--quick`` runs every row at tiny sizes as a
-smoke test (no verdicts); ``--suite`` adds (g), the test suite in a fresh clone (minutes).
+``--quick``), the Markdown tables beside it (``results.md``) and to stdout. ``--quick`` runs
+every row at tiny sizes as a smoke test (no verdicts); ``--suite`` adds (g), the test suite
+in a fresh clone (minutes).
 """
 
 from __future__ import annotations
