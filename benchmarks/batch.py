@@ -9,7 +9,8 @@ step. Each side runs in a fresh child process, so its peak resident memory (ru_m
 child's own and the largest of its worker processes') is its own.
 
 Written against ``podsim.simulate_batch(models, profiles, t_end=None, dt=None, *,
-traces=False, jobs=1)`` with one model for every profile; where the tree has no
+traces=False, jobs=1)`` with one model for every profile (or, if the call refuses that, a
+list of the same model per profile; ``call_form`` says which); where the tree has no
 ``podsim.simulate_batch`` the row says so.
 """
 
@@ -38,10 +39,17 @@ if not hasattr(podsim, "simulate_batch"):
     print(json.dumps({"available": False}))
 else:
     t0 = time.perf_counter()
-    res = podsim.simulate_batch(model, profiles, t_end=T_END, traces=False, jobs=JOBS)
+    try:  # one model for every profile
+        res = podsim.simulate_batch(model, profiles, t_end=T_END, traces=False, jobs=JOBS)
+        form = "one model"
+    except (TypeError, podsim.ArgumentError):  # the call wants a model per profile
+        t0 = time.perf_counter()
+        res = podsim.simulate_batch([model] * len(profiles), profiles, t_end=T_END,
+                                    traces=False, jobs=JOBS)
+        form = "a model per profile"
     took = time.perf_counter() - t0
     runs = int(res.sizes["run"]) if hasattr(res, "sizes") else len(profiles)
-    print(json.dumps({"available": True, "seconds": took, "runs": runs}))
+    print(json.dumps({"available": True, "seconds": took, "runs": runs, "form": form}))
 """
 
 LOOP = SETUP + """
@@ -83,7 +91,8 @@ def rows(quick: bool) -> list[Row]:
         rate = got["value"]["runs"] / seconds
         peak = got["self_MB"] + (got["children_MB"] if jobs > 1 else 0.0)
         cand = Side(f"podsim.simulate_batch jobs={jobs}", seconds, extra={
-            "rate_per_s": rate, "self_MB": got["self_MB"], "children_MB": got["children_MB"]})
+            "rate_per_s": rate, "self_MB": got["self_MB"], "children_MB": got["children_MB"],
+            "call_form": got["value"]["form"]})
         out.append(Row("b", case, cand, base, rate, "maneuvers/s", TARGET_RATE, False,
                        ">= 2000/s", note=f"{base.seconds / seconds:.3g}x the loop "
                                          f"({1.0 / per_run:.3g}/s)"))

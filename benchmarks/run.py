@@ -174,7 +174,6 @@ def compute(quick: bool) -> dict[str, Any]:
     from podsim.assembly.elements import elements
     from podsim.design import load
     from podsim.equilibrium import solve
-    from podsim.models.nonlinear import build_nonlinear
     from podsim.models.views import build
     from podsim.sizing import size
 
@@ -200,16 +199,10 @@ def compute(quick: bool) -> dict[str, Any]:
         # A study maneuver: 15 s at 1 ms on the 7-DOF model, exact (expm first-order hold).
         "simulate(7dof, constant, 15 s, exact)": lambda: simulate(model7, profile, t_end=15.0),
     }
-    if not quick:  # the ODE paths are ~50x slower; full runs only
-        cases["simulate(7dof, constant, 15 s, ode Radau)"] = lambda: simulate(
-            model7, profile, t_end=15.0, solver="ode")
-        nonlinear = build_nonlinear(eq, "7dof")
-        scurve = maneuvers.scurve(0.5 * 9.80665, 10.0)
-        cases["simulate(nonlinear 7dof, scurve, 15 s, lsoda)"] = lambda: simulate(
-            nonlinear, scurve, t_end=15.0)
+    # The ODE and nonlinear paths are rows (a) and (c), against their baselines.
     results: dict[str, Any] = {"baseline_s": base, "baseline": "20-cushion vectorised evaluate"}
     for name, func in cases.items():
-        t = _time(func, 1 if "ode" in name or "lsoda" in name else repeat)
+        t = _time(func, repeat)
         results[name] = {"seconds": t, "ratio_to_baseline": t / base}
     return results
 
