@@ -4,7 +4,8 @@ with its error against an independent closed-form modal reference.
 
 The model is ``podsim.linear_model("industrial-pod", "7dof")``, the default (dynamic)
 cushions: 7 DOFs and 40 pressure states, 54 states in all; the maneuvers the study's
-accelerating constant, linear and S-curve profiles (0.5 g mean over 10 s), 15 s at 1 ms.
+accelerating constant, linear and S-curve profiles (0.5 g mean over 10 s), 15 s at 1 ms; and
+the constant one on the quasi-static cushions (14 states).
 
 Every baseline solves the same state-space system ``x' = A x + B a(t)`` (A, B from
 ``LinearModel.state_space``) from rest, with the same output times:
@@ -195,58 +196,69 @@ def rows(quick: bool) -> list[Row]:
     import podsim
     from podsim.maneuvers import DEFAULT, standard
 
-    model = podsim.linear_model("industrial-pod", "7dof")
-    a_mat, b_vec = model.state_space()
-    n = model.size
     t_end, dt = (0.02, 1e-3) if quick else (DEFAULT.t_end, 1e-3)
     times = np.linspace(0.0, t_end, round(t_end / dt) + 1)
-    repeat = 1 if quick else 3
+    # The default model (dynamic cushions), and the quasi-static one (14 states, no pressure
+    # states: far less stiff, so the explicit RK45 is not limited by stability there).
+    cases = [("7-DOF", podsim.linear_model("industrial-pod", "7dof"), PROFILES),
+             ("7-DOF quasi-static cushions",
+              podsim.linear_model("industrial-pod", "7dof", cushions="quasi-static"),
+              ("constant",))]
     out: list[Row] = []
-    for kind in PROFILES:
-        profile = standard(kind, DEFAULT.mean_accel, DEFAULT.duration, False)
-        q_ref, diag = reference(model, profile, times)
-        results: dict[str, np.ndarray] = {}
+    for label, model, kinds in cases:
+        for kind in kinds:
+            profile = standard(kind, DEFAULT.mean_accel, DEFAULT.duration, False)
+            case = f"{label} {kind}, {t_end:g} s at {dt * 1e3:g} ms ({times.size} samples)"
+            out += _case(podsim.simulate, model, profile, times, case, 1 if quick else 3)
+    return out
 
-        def keep(name: str, func: Callable[[], np.ndarray],
-                 results: dict[str, np.ndarray] = results) -> Callable[[], None]:
-            def call() -> None:
-                results[name] = func()
-            return call
 
-        funcs = {
-            "podsim": keep("podsim", lambda p=profile: podsim.simulate(
-                model, p, t_end=t_end, dt=dt)["displacement"].values),
-            "RK45": keep("RK45", lambda p=profile: ivp(a_mat, b_vec, p, times, "RK45", n)),
-            "Radau": keep("Radau", lambda p=profile: ivp(a_mat, b_vec, p, times, "Radau", n)),
-        }
-        ctrl = control_response(a_mat, b_vec, profile, times, n)
-        if ctrl is not None:
-            funcs["control"] = keep("control", ctrl)
-        funcs["podsim"]()  # warm: the first call imports and caches what every call uses
-        slow = {k: funcs.pop(k) for k in ("RK45", "Radau")}  # seconds to minutes: once
-        timing = {**interleaved(funcs, repeat), **interleaved(slow, 1)}
-        err = {k: rel_error(v, q_ref, model.units) for k, v in results.items()}
-        case = f"7-DOF {kind}, {t_end:g} s at {dt * 1e3:g} ms ({times.size} samples)"
-        acc = ("max |q - q_ref| / peak over excited DOFs; q_ref closed-form modal "
-               f"(cond V {diag['cond_V']:.2g}, invariance {diag['invariance_residual']:.1e}, "
-               f"against a direct expm {diag['expm_check']:.1e})")
+def _case(simulate: Any, model: Any, profile: Any, times: np.ndarray, case: str,
+          repeat: int) -> list[Row]:
+    """The rows of one model and maneuver: against RK45, Radau, python-control, and
+    podsim's own error."""
+    a_mat, b_vec = model.state_space()
+    n = model.size
+    t_end, dt = float(times[-1]), float(times[1] - times[0])
+    q_ref, diag = reference(model, profile, times)
+    results: dict[str, np.ndarray] = {}
 
-        def side(k: str, label: str, timing: dict[str, Any] = timing,
-                 err: dict[str, float] = err) -> Side:
-            return Side(label, timing[k]["wall_s"], timing[k]["cpu_s"], err[k])
+    def keep(name: str, func: Callable[[], np.ndarray]) -> Callable[[], None]:
+        def call() -> None:
+            results[name] = func()
+        return call
 
-        cand = side("podsim", "podsim.simulate (exact)")
-        out.append(speedup("a", case, cand, side("RK45", f"solve_ivp RK45 rtol {RTOL:g}"),
-                           100.0, ">= 100x (stretch 300x)", acc))
-        out.append(speedup("a", case, cand, side("Radau", f"solve_ivp Radau rtol {RTOL:g}"),
-                           None, "-", acc))
-        if ctrl is not None:
-            out.append(speedup("a", case, cand, side("control", "control.forced_response"),
-                               20.0, ">= 20x", acc))
-        else:
-            out.append(unavailable("a", case, "skipped: python-control not installed "
-                                   "(pip install '.[bench]')", ">= 20x"))
-        out.append(Row("a", case + ": accuracy", Side("podsim.simulate (exact)",
-                                                      error=err["podsim"]),
-                       None, err["podsim"], "of peak", 1e-9, True, "<= 1e-9 of peak", acc))
+    funcs = {
+        "podsim": keep("podsim", lambda: simulate(model, profile, t_end=t_end,
+                                                  dt=dt)["displacement"].values),
+        "RK45": keep("RK45", lambda: ivp(a_mat, b_vec, profile, times, "RK45", n)),
+        "Radau": keep("Radau", lambda: ivp(a_mat, b_vec, profile, times, "Radau", n)),
+    }
+    ctrl = control_response(a_mat, b_vec, profile, times, n)
+    if ctrl is not None:
+        funcs["control"] = keep("control", ctrl)
+    funcs["podsim"]()  # warm: the first call imports and caches what every call uses
+    slow = {k: funcs.pop(k) for k in ("RK45", "Radau")}  # seconds to a minute: once
+    timing = {**interleaved(funcs, repeat), **interleaved(slow, 1)}
+    err = {k: rel_error(v, q_ref, model.units) for k, v in results.items()}
+    acc = ("max |q - q_ref| / peak per DOF unit; q_ref closed-form modal "
+           f"(cond V {diag['cond_V']:.2g}, invariance {diag['invariance_residual']:.1e}, "
+           f"against a direct expm {diag['expm_check']:.1e})")
+
+    def side(k: str, label: str) -> Side:
+        return Side(label, timing[k]["wall_s"], timing[k]["cpu_s"], err[k])
+
+    cand = side("podsim", "podsim.simulate (exact)")
+    out = [speedup("a", case, cand, side("RK45", f"solve_ivp RK45 rtol {RTOL:g}"),
+                   100.0, ">= 100x (stretch 300x)", acc),
+           speedup("a", case, cand, side("Radau", f"solve_ivp Radau rtol {RTOL:g}"),
+                   None, "-", acc)]
+    if ctrl is not None:
+        out.append(speedup("a", case, cand, side("control", "control.forced_response"),
+                           20.0, ">= 20x", acc))
+    else:
+        out.append(unavailable("a", case, "skipped: python-control not installed "
+                               "(pip install '.[bench]')", ">= 20x"))
+    out.append(Row("a", case + ": accuracy", Side("podsim.simulate (exact)", error=err["podsim"]),
+                   None, err["podsim"], "of peak", 1e-9, True, "<= 1e-9 of peak", acc))
     return out
