@@ -322,6 +322,8 @@ def markdown(data: dict[str, Any]) -> str:
         return top + _compute_table(data["compute"])
     st = data["startup"]
     trees = list(st["rows"])
+    if data.get("tables_from_earlier_run"):
+        top += "(The start-up and results-file tables are from an earlier run.)\n\n"
     both = "before" in trees
     head = ["operation", *(f"{t} wall [s]" for t in trees)]
     head += ["after / before (wall)"] if both else []
@@ -409,6 +411,11 @@ def main() -> None:
         if not args.targets_only:
             data["startup"] = startup(trees, runs, 2 if args.quick else 5)
             data["storage"] = storage(args.quick)
+        elif previous and "startup" in previous and "storage" in previous:
+            # Kept from the earlier run so that the file keeps every table; marked as such.
+            data["startup"], data["storage"] = previous["startup"], previous["storage"]
+            data["before"] = previous.get("before")
+            data["tables_from_earlier_run"] = True
         data["compute"] = compute(args.quick)
         data["rows"] = targets(args.quick, items, args.suite, data["compute"], previous)
         data["loadavg"] = {"start": load_start, "end": loadavg()}
