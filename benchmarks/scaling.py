@@ -56,12 +56,23 @@ def _series(item: str, case: str, sizes: list[int], run: Any, target: float, tex
         if took < 1.0:  # short: the best of three, less exposed to the machine's load
             took = min(took, *(timed(lambda s=size: run(s))[1] for _ in range(2)))
         seconds.append(took)
-    slope = fit([float(s) for s in sizes], seconds)
+    return series_row(item, case, sizes, seconds, target, text, note)
+
+
+def series_row(item: str, case: str, sizes: list[int], seconds: list[float], target: float,
+               text: str, note: str) -> Row:
+    """The row of a timed series. Measured: the exponent between the two largest sizes, the
+    growth once fixed costs (imports, set-up, packaging) no longer hide it; the least-squares
+    fit over every size is stored beside it (it understates the growth when the smallest
+    sizes are mostly fixed cost)."""
+    local = fit([float(s) for s in sizes[-2:]], seconds[-2:])
+    overall = fit([float(s) for s in sizes], seconds)
     base = Side(f"smallest ({sizes[0]})", seconds[0])
     cand = Side(f"largest ({sizes[-1]})", seconds[-1], extra={
-        "sizes": sizes, "seconds": seconds,
-        "ratio_to_smallest": [s / seconds[0] for s in seconds]})
-    return Row(item, case, cand, base, slope, "exponent", target, True, text, note=note)
+        "sizes": sizes, "seconds": seconds, "exponent_fit_all_sizes": overall,
+        "exponent_two_largest": local, "ratio_to_smallest": [s / seconds[0] for s in seconds]})
+    return Row(item, case, cand, base, local, "exponent", target, True, text,
+               note=f"{note}; fit over every size {overall:.3g}")
 
 
 def rows(quick: bool) -> list[Row]:
