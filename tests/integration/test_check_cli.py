@@ -11,8 +11,10 @@ from pathlib import Path
 from clirun import podsim
 
 QUICK = '[cushion_gap]\non = false\n[magnet_gap]\non = false\n'
-#: Limits the reference pod meets (its values: reserve 1.03, k h / F 0.055, damping 0.021,
-#: compressor 770 kW, drag 698 kW), with the pressure-ratio advice switched off.
+#: The first reference pod, which fails.
+V1 = "industrial-pod-v1"
+#: Limits the first reference pod meets (its values: reserve 1.03, k h / F 0.055, damping
+#: 0.021, compressor 770 kW, drag 698 kW), with the pressure-ratio advice switched off.
 LOOSE = QUICK + ('[load_reserve]\nlimit = 1.0\n[stiffness_ratio]\nlimit = 0.05\n'
                  '[modal_damping]\nlimit = 0.01\n[compressor_power]\nlimit = "1 MW"\n'
                  '[drag_power]\nlimit = "1 MW"\n[pressure_ratio_high]\non = false\n')
@@ -25,10 +27,10 @@ def _file(tmp_path: Path, text: str) -> str:
 
 
 def test_a_failing_pod_gets_the_answer_first_and_exit_code_1(tmp_path: Path) -> None:
-    res = podsim("check", "industrial-pod-v1", "--criteria", _file(tmp_path, QUICK), "--jobs", "1")
+    res = podsim("check", V1, "--criteria", _file(tmp_path, QUICK), "--jobs", "1")
     assert res.returncode == 1, res.stderr
     first = res.stdout.splitlines()[0]
-    assert first.startswith("industrial-pod: FAIL: the pod is not fit to run")
+    assert first.startswith("industrial-pod-v1: FAIL: the pod is not fit to run")
     assert "cushion load reserve" in first and "cushion k h / F" in first
     assert "  - cushion load reserve (largest lift / load): 1.03 is below the limit 1.3" in (
         res.stdout)
@@ -37,13 +39,21 @@ def test_a_failing_pod_gets_the_answer_first_and_exit_code_1(tmp_path: Path) -> 
 
 
 def test_a_pod_within_every_limit_passes_with_exit_code_0(tmp_path: Path) -> None:
-    res = podsim("check", "--criteria", _file(tmp_path, LOOSE), "--jobs", "1")
+    res = podsim("check", V1, "--criteria", _file(tmp_path, LOOSE), "--jobs", "1")
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert res.stdout.startswith("industrial-pod-v1: PASS: the pod is fit to run")
+
+
+def test_the_default_pod_passes_the_default_limits(tmp_path: Path) -> None:
+    """The reference pod meets every default limit that needs no maneuver (the maneuvers'
+    gap criteria are its slow validation test)."""
+    res = podsim("check", "--criteria", _file(tmp_path, QUICK), "--jobs", "1")
     assert res.returncode == 0, res.stdout + res.stderr
     assert res.stdout.startswith("industrial-pod: PASS: the pod is fit to run")
 
 
 def test_json_holds_every_check_with_its_margin(tmp_path: Path) -> None:
-    res = podsim("check", "--criteria", _file(tmp_path, QUICK), "--json", "--jobs", "1")
+    res = podsim("check", V1, "--criteria", _file(tmp_path, QUICK), "--json", "--jobs", "1")
     assert res.returncode == 1
     data = json.loads(res.stdout)
     assert data["outcome"] == "FAIL" and data["design"] == "industrial-pod-v1"
