@@ -154,7 +154,8 @@ class OdeSolver:
         edges = np.union1d([times[0], times[-1]], knots[(knots > times[0]) & (knots < times[-1])])
         out = np.full((times.size, x0.size), np.nan)
         out[0] = x = x0
-        jac = system.jacobian
+        # A system's Jacobian is a constant matrix (linear) or a function of (t, x) (nonlinear).
+        jac = system.jacobian if callable(system.jacobian) else _constant(system.jacobian)
         events = [_terminal(system.touchdown)] if hasattr(system, "touchdown") else None
         for t0, t1 in itertools.pairwise(edges):
             # Inside (t0, t1) a(t) is one straight line: evaluate it from its end values so the
@@ -169,7 +170,7 @@ class OdeSolver:
             inside = (times > t0) & (times <= t1)
             t_eval = np.union1d(times[inside], [t1])
             sol = solve_ivp(rhs, (t0, t1), x, method=self.method, t_eval=t_eval,
-                            rtol=self.rtol, atol=self.atol, jac=lambda t, x: jac, events=events)
+                            rtol=self.rtol, atol=self.atol, jac=jac, events=events)
             if not sol.success:
                 raise SolverError(f"solve_ivp ({self.method}) failed on [{t0}, {t1}] s: "
                                   f"{sol.message}")
@@ -181,6 +182,10 @@ class OdeSolver:
                              "touchdown_element": system.closest(x_hit)}
             x = sol.y[:, -1]
         return out, {}
+
+
+def _constant(matrix: np.ndarray) -> Any:
+    return lambda t, x: matrix
 
 
 def _terminal(event: Any) -> Any:

@@ -48,11 +48,13 @@ __all__ = [
     "EnvelopeCircuit",
     "HalbachArray",
     "LadderTrack",
+    "amplitude",
     "damping",
     "drag",
     "dynamic_stiffness",
     "evaluate",
     "lift",
+    "link_balance",
     "magnet_mass",
     "peak_field",
     "stiffness",
@@ -312,13 +314,95 @@ def transition_speed(array: HalbachArray, circuit: Circuit) -> float:
     return circuit.resistance / (array.wavenumber * circuit.inductance)
 
 
-def _amplitude(array: HalbachArray, circuit: Circuit, length: float, gap: FloatArray) -> FloatArray:
-    """``N B0^2 w^2 exp(-2 k y) / (2 k L)`` [N]: the total lift for ``v >> v_t``."""
+def amplitude(array: HalbachArray, circuit: Circuit, length: float) -> float:
+    """Lift amplitude ``F_inf = N B0^2 w^2 / (2 k L)`` [N], ``N = length / dc``: the lift at
+    zero gap for ``v >> v_t`` (eds.md eq. 5), so that ``F = F_inf e^{-2ky} v^2/(v^2 + v_t^2)``.
+
+    Parameters
+    ----------
+    array : HalbachArray
+        The array.
+    circuit : Circuit
+        One track circuit.
+    length : float
+        Array length along the track [m].
+
+    Returns
+    -------
+    float
+        ``F_inf`` [N].
+    """
     k = array.wavenumber
     b0 = array.peak_field
     n = length / circuit.pitch
-    f_inf = n * b0**2 * array.width**2 / (2.0 * k * circuit.inductance)
-    return np.asarray(f_inf * np.exp(-2.0 * k * gap), dtype=np.float64)
+    return float(n * b0**2 * array.width**2 / (2.0 * k * circuit.inductance))
+
+
+def _amplitude(array: HalbachArray, circuit: Circuit, length: float, gap: FloatArray) -> FloatArray:
+    """``N B0^2 w^2 exp(-2 k y) / (2 k L)`` [N]: the total lift for ``v >> v_t``."""
+    f_inf = amplitude(array, circuit, length)
+    return np.asarray(f_inf * np.exp(-2.0 * array.wavenumber * gap), dtype=np.float64)
+
+
+def link_balance(
+    lift0: npt.ArrayLike,
+    wavenumber: npt.ArrayLike,
+    link_stiffness: npt.ArrayLike,
+    load: npt.ArrayLike,
+    free_gap: npt.ArrayLike,
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Gap, lift and series stiffness of an array hanging on a linear link, in closed form.
+
+    The array's lift at speed is ``F(y) = A e^{-2 k y}`` (:func:`evaluate`: ``A = F_inf v^2 /
+    (v^2 + v_t^2)``). On a link of stiffness ``k_l`` whose unloaded position puts the array
+    at the gap ``c``, carrying the array's weight ``W``, the balance
+    ``F(y) = W + k_l (y - c)`` is, with ``d = c - W / k_l`` and ``z = y - d``,
+    ``A e^{-2 k d} e^{-2 k z} = k_l z``, i.e. ``(2 k z) e^{2 k z} = X``,
+    ``X = (2 k A / k_l) e^{-2 k d}``. Its one real root is the principal Lambert W,
+    ``2 k z = W0(X) = omega(ln X)`` with the Wright omega function ``omega``
+    (``omega(u) + ln omega(u) = u``), evaluated from ``ln X`` so that no exponential
+    overflows::
+
+        y = d + omega / (2 k),   F = k_l z = k_l omega / (2 k),
+        dF/dc = -k_l omega / (1 + omega)  (= -k_e k_l / (k_e + k_l), k_e = 2 k F).
+
+    The left side of the balance falls monotonically in ``y``, so the root is unique; it is
+    the root that :func:`podsim.assembly.statics.array_static` brackets. ``A = 0`` (v = 0)
+    gives ``omega = 0``: the link carries the weight, ``y = d``, no lift. Arrays broadcast.
+
+    Parameters
+    ----------
+    lift0 : array_like
+        ``A`` [N] >= 0, the lift at zero gap at the current speed.
+    wavenumber : array_like
+        ``k = 2 pi / lambda`` [1/m] > 0.
+    link_stiffness : array_like
+        ``k_l`` [N/m] > 0.
+    load : array_like
+        ``W`` [N], the weight the link carries besides the lift.
+    free_gap : array_like
+        ``c`` [m], the gap with the link unloaded.
+
+    Returns
+    -------
+    gap : ndarray
+        ``y`` [m] (may be <= 0: the array would touch the track; the caller decides).
+    lift : ndarray
+        ``F`` [N].
+    slope : ndarray
+        ``dF/dc`` [N/m] <= 0.
+    """
+    from scipy.special import wrightomega
+
+    a = np.asarray(lift0, dtype=np.float64)
+    k2 = 2.0 * np.asarray(wavenumber, dtype=np.float64)
+    kl = np.asarray(link_stiffness, dtype=np.float64)
+    d = np.asarray(free_gap, dtype=np.float64) - np.asarray(load, dtype=np.float64) / kl
+    with np.errstate(divide="ignore"):  # A = 0 gives ln X = -inf and omega = 0, no error
+        u = np.log(k2 * a / kl) - k2 * d
+    w = np.asarray(wrightomega(u), dtype=np.float64)
+    lift = kl * w / k2
+    return d + w / k2, lift, -kl * w / (1.0 + w)
 
 
 def evaluate(

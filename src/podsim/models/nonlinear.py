@@ -68,19 +68,17 @@ this model is that quasi-static view ``model.linear``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from podsim.assembly.elements import CushionElement, MagnetElement
-from podsim.assembly.statics import array_static
 from podsim.core.errors import ArgumentError, DesignError, Problem, SolverError
 from podsim.core.kinds import ElementKind
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
-from podsim.forces import inductrack
 from podsim.forces.contact import ContactLaw
 from podsim.models.kinematics import (
     X_AXIS,
@@ -89,6 +87,7 @@ from podsim.models.kinematics import (
     selection,
 )
 from podsim.models.linear import LinearModel
+from podsim.models.nonlinear_rhs import CLAMP, GapForces, SpeedCurve, Touchdown, build_forces
 from podsim.models.views import _front_rear, _shares, build, placed
 
 #: A gap at or below this is a touchdown [m]: the time solver stops there.
@@ -96,7 +95,10 @@ TOUCHDOWN_GAP = 1e-6
 #: Force laws are evaluated at no smaller gap than this [m] (the equilibrium solver's floor).
 #: Only trial stages of the step that finds the touchdown go below it; the cushion lift is
 #: flat there (its stiffness at 1 um is ~1e3 N/m, a thousandth of its value at the trim).
-CLAMP_GAP = 1e-7
+CLAMP_GAP = CLAMP
+
+__all__ = ["CLAMP_GAP", "TOUCHDOWN_GAP", "NonlinearModel", "NonlinearSystem", "Skid",
+           "Touchdown", "build_nonlinear"]
 
 
 @dataclass(frozen=True)
@@ -147,6 +149,13 @@ class NonlinearModel:
     pads: list[str] = field(default_factory=list)
     _drive_unit: np.ndarray | None = field(default=None, repr=False)
     dynamic: LinearModel | None = field(default=None, repr=False)
+    _forces: GapForces | None = field(default=None, repr=False)
+
+    @property
+    def forces(self) -> GapForces:
+        """The vectorised force laws (:mod:`podsim.models.nonlinear_rhs`)."""
+        assert self._forces is not None  # set by build_nonlinear
+        return self._forces
 
     @property
     def view(self) -> str:
@@ -163,82 +172,29 @@ class NonlinearModel:
         """(F_e - F_e0 per element [N], zero for the linear ones; D_m - D_m0 per magnet
         array [N]) at displacements ``q`` (one row per instant) and speeds ``speed``."""
         q2 = np.atleast_2d(np.asarray(q, dtype=float))
-        nt = q2.shape[0]
-        v = np.broadcast_to(np.asarray(speed, dtype=float), (nt,))
-        delta = q2 @ self.linear.rows.T
-        gap0 = np.array([el.gap if el.gap is not None else np.nan
-                         for el in self.linear.elements])
-        force = np.zeros_like(delta)
-        for idx in self._cushions.values():
-            c0 = idx[0][1]
-            cols = [i for i, _ in idx]
-            gaps = np.maximum(gap0[cols] + delta[:, cols], CLAMP_GAP)
-            table = self._tables.get(c0.pad)
-            if table is None:
-                lift = c0.model.evaluate(c0.supply_pressure, gaps.ravel(), self._ambient).lift
-                force[:, cols] = np.asarray(lift, dtype=float).reshape(gaps.shape)
-                continue
-            spline, top = table
-            if np.any(gaps > top):
-                raise SolverError(f"a cushion of pad '{c0.pad}' opens to {gaps.max():.4g} m, "
-                                  f"beyond the tabulated {top:.4g} m: the pod lifts off")
-            force[:, cols] = spline(np.log(gaps))
-        drag = np.zeros((nt, len(self._arrays)))
-        for n, (i, el, _) in enumerate(self._arrays):
-            gap = np.maximum(gap0[i] + delta[:, i], CLAMP_GAP)
-            state = inductrack.evaluate(el.array, el.circuit, el.length, gap, v)
-            force[:, i] = np.asarray(state.lift, dtype=float)
-            drag[:, n] = np.asarray(state.drag, dtype=float)
-        for i, el, dz0 in self._chains:
-            for t in range(nt):
-                try:
-                    _, state = array_static(el, dz0 + delta[t, i], float(v[t]))
-                except SolverError as exc:  # the array would touch the track
-                    raise Touchdown(el.name) from exc
-                force[t, i] = float(state.lift)
-        out = force - self._f0
-        mask = np.ones(out.shape[1], dtype=bool)
-        mask[self.gap_index] = False
-        out[:, mask] = 0.0
+        v = np.broadcast_to(np.asarray(speed, dtype=float), (q2.shape[0],))
+        forces = self.forces
+        gap, drag, _, _ = forces.gap_forces(q2, v)
+        out = np.zeros((q2.shape[0], len(self.linear.elements)))
+        out[:, forces.gap_cols] = gap - self._f0[:, forces.gap_cols]
         return out, drag - self._drag0
 
     def internal_force(self, q: np.ndarray, v: np.ndarray, speed: Any) -> np.ndarray:
         """Generalised force of the springs, dampers, gap laws and drag at (q, q', speed); one
         row per instant."""
-        q2, v2 = np.atleast_2d(q), np.atleast_2d(v)
-        dforce, ddrag = self.element_forces(q2, speed)
-        f = -q2 @ self.K_rest - v2 @ self.linear.C + dforce @ self.linear.rows
-        total = ddrag.sum(axis=1)
-        for n, (row, _) in enumerate(self._drag_rows):
-            if row is not None:  # drag along -x on the module, less the drive's take-up
-                f[:, row] -= ddrag[:, n] - self._drag_share[n] * total
-        if self.skids:
-            normal, friction, _, _ = self.contact_forces(q2, v2, speed)
-            f += normal @ np.array([s.row for s in self.skids])
-            f += friction @ np.array([s.surge_row for s in self.skids])
-            if self._drive_unit is not None:  # the drive follows the reference trajectory
-                f -= np.outer(friction.sum(axis=1), self._drive_unit)
-        return np.asarray(f)
+        q2 = np.atleast_2d(np.asarray(q, dtype=float))
+        v2 = np.atleast_2d(np.asarray(v, dtype=float))
+        sp = np.broadcast_to(np.asarray(speed, dtype=float), (q2.shape[0],))
+        return self.forces.internal_force(q2, v2, sp)
 
     def contact_forces(self, q: np.ndarray, v: np.ndarray, speed: Any
                        ) -> tuple[np.ndarray, ...]:
         """(normal force [N], friction force along x [N], gap [m], sliding speed [m/s]) of
         every skid (columns) at (q, q', speed) (rows: instants)."""
-        q2, v2 = np.atleast_2d(q), np.atleast_2d(v)
-        nt = q2.shape[0]
-        if not self.skids:
-            empty = np.zeros((nt, 0))
-            return empty, empty, empty, empty
-        rows = np.array([s.row for s in self.skids])
-        surge = np.array([s.surge_row for s in self.skids])
-        gap = np.array([s.clearance for s in self.skids]) + q2 @ rows.T
-        rate = v2 @ rows.T
-        slip = np.broadcast_to(np.asarray(speed, dtype=float), (nt,))[:, None] + v2 @ surge.T
-        normal = np.column_stack([s.law.normal_force(gap[:, k], rate[:, k])
-                                  for k, s in enumerate(self.skids)])
-        friction = np.column_stack([s.law.friction_force(normal[:, k], slip[:, k])
-                                    for k, s in enumerate(self.skids)])
-        return normal, friction, gap, slip
+        q2 = np.atleast_2d(np.asarray(q, dtype=float))
+        v2 = np.atleast_2d(np.asarray(v, dtype=float))
+        sp = np.broadcast_to(np.asarray(speed, dtype=float), (q2.shape[0],))
+        return self.forces.contact(q2, v2, sp)
 
     def rest_state(self, accel: float = 0.0) -> np.ndarray:
         """The static state [q, q' = 0] at the start speed under the acceleration ``accel``
@@ -307,25 +263,57 @@ class NonlinearModel:
 @dataclass(frozen=True)
 class NonlinearSystem:
     """x' = f(t, x) of a :class:`NonlinearModel` under a maneuver: q'' from the internal
-    force at v0 + Delta v(t) plus b a(t)."""
+    force at v0 + Delta v(t) plus b a(t), with its analytic Jacobian.
+
+    Everything constant is precomputed here: M^-1, M^-1 b, the speed curve v(t) as scalar
+    piecewise quadratics (the same formula as :meth:`Profile.speed`), and the rows and trim
+    gaps of the touchdown event, so a call costs the force laws' few array operations.
+    """
 
     model: NonlinearModel
     profile: Any
+    _m_inv: np.ndarray = field(init=False, repr=False)
+    _b: np.ndarray = field(init=False, repr=False)
+    _speed: SpeedCurve = field(init=False, repr=False)
+    _event_rows: np.ndarray = field(init=False, repr=False)
+    _event_gap0: np.ndarray = field(init=False, repr=False)
+    _event_gain: np.ndarray = field(init=False, repr=False)
 
-    @property
-    def jacobian(self) -> np.ndarray:
-        """The linear view's state matrix: an approximate Jacobian for implicit solvers."""
+    def __post_init__(self) -> None:
         lin = self.model.linear
-        n = lin.size
-        return np.block([[np.zeros((n, n)), np.eye(n)],
-                         [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
+        m_inv = np.linalg.inv(lin.M)
+        set_ = object.__setattr__  # frozen: derived fields are set once, here
+        set_(self, "_m_inv", m_inv)
+        set_(self, "_b", m_inv @ lin.b)
+        set_(self, "_speed", SpeedCurve.of(self.profile))
+        index = self.model.gap_index
+        if self.model.skids:  # only a magnet array reaching the track stops the run
+            index = [i for i in index if lin.elements[i].kind.is_magnet]
+        set_(self, "_event_rows", lin.rows[index].T.copy())
+        set_(self, "_event_gap0", np.array([lin.elements[i].gap for i in index], dtype=float))
+        set_(self, "_event_gain", np.array([lin.elements[i].gap_gain for i in index],
+                                           dtype=float))
+
+    def speed(self, t: float) -> float:
+        """v(t) = v(0) + Delta v(t) [m/s]."""
+        return self.model.speed + self._speed(t)
 
     def derivative(self, t: float, x: np.ndarray, a: float) -> np.ndarray:
-        lin = self.model.linear
-        n = lin.size
-        speed = self.model.speed + float(self.profile.speed(t))
-        f = self.model.internal_force(x[:n], x[n:], speed)[0] + lin.b * a
-        return np.concatenate([x[n:], np.linalg.solve(lin.M, f)])
+        n = self.model.linear.size
+        f = self.model.forces.internal_force(x[None, :n], x[None, n:],
+                                             np.array([self.speed(t)]))[0]
+        return np.concatenate([x[n:], self._m_inv @ f + self._b * a])
+
+    def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
+        """d x'/d x = [[0, I], [M^-1 df/dq, M^-1 df/dq']] at (t, x): the force laws' own
+        stiffness and damping derivatives (:meth:`GapForces.jacobian`)."""
+        n = self.model.linear.size
+        dq, dv = self.model.forces.jacobian(x[:n], x[n:], self.speed(t))
+        out = np.zeros((2 * n, 2 * n))
+        out[:n, n:] = np.eye(n)
+        out[n:, :n] = self._m_inv @ dq
+        out[n:, n:] = self._m_inv @ dv
+        return out
 
     def closest(self, x: np.ndarray) -> str:
         """Name of the gap element with the smallest gap in state ``x``."""
@@ -336,22 +324,11 @@ class NonlinearSystem:
         """Event function: the smallest gap minus :data:`TOUCHDOWN_GAP` (zero at touchdown).
         With skids only the magnet gaps count (the skids carry the pod onto the guideway);
         1.0 when there are none (the event never fires)."""
-        gaps = self.model.gaps(x[: self.model.linear.size])[0]
-        if self.model.skids:
-            lin = self.model.linear
-            gaps = gaps[[k for k, i in enumerate(self.model.gap_index)
-                         if lin.elements[i].kind.is_magnet]]
-            if gaps.size == 0:
-                return 1.0
+        if self._event_gap0.size == 0:
+            return 1.0
+        gaps = self._event_gap0 + self._event_gain * (x[: self.model.linear.size]
+                                                      @ self._event_rows)
         return float(gaps.min() - TOUCHDOWN_GAP)
-
-
-class Touchdown(SolverError):
-    """A 3-DOF magnet chain's array would touch the track: its link balance has no root."""
-
-    def __init__(self, element: str) -> None:
-        super().__init__(f"magnet array '{element}' touches the track")
-        self.element = element
 
 
 def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool = True,
@@ -428,12 +405,16 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         if tabulated else {}
     skids = _skids(eq, lin)
     rest = (cushions, arrays, chains, drag_rows, share, parts.ambient, tables)
+    unit = _drive_unit(lin) if skids else None
     model = NonlinearModel(lin, k_rest, gap_index, speed, *rest,
-                           np.zeros((1, len(lin.elements))), np.zeros((1, len(arrays))))
+                           np.zeros((1, len(lin.elements))), np.zeros((1, len(arrays))),
+                           speed, skids, pads, unit)
+    model = replace(model, _forces=build_forces(model, tables))
     f0, d0 = model.element_forces(np.zeros(lin.size), speed)
     start = speed if start_speed is None else float(start_speed)
-    return NonlinearModel(lin, k_rest, gap_index, start, *rest, f0, d0, speed, skids, pads,
-                          _drive_unit(lin) if skids else None, build(eq, view))
+    model = NonlinearModel(lin, k_rest, gap_index, start, *rest, f0, d0, speed, skids, pads,
+                           unit, build(eq, view))
+    return replace(model, _forces=build_forces(model, tables, f0[0, gap_index], d0[0]))
 
 
 def _pads_of(lin: LinearModel, eq: Equilibrium) -> list[str]:
