@@ -59,6 +59,8 @@ if TYPE_CHECKING:
 
 #: Separation of the pads' log-gap knot ranges in the joined spline (ln gap spans ~[-16, 0]).
 SHIFT = 100.0
+#: Force laws are evaluated at no smaller gap than this [m] (``nonlinear.CLAMP_GAP``).
+CLAMP = 1e-7
 #: The statics' floor: a magnet chain whose balance gap is at or below this touches the track.
 CHAIN_FLOOR = 1e-7
 
@@ -73,42 +75,48 @@ class Touchdown(SolverError):
 
 @dataclass(frozen=True)
 class _Tables:
-    cols: np.ndarray  # element index of each tabulated cushion
+    pos: np.ndarray  # position of each tabulated cushion among the gap elements
+    rows: np.ndarray  # their rows (cushions, n)
+    rows_t: np.ndarray  # rows.T, contiguous
     gap0: np.ndarray
     shift: np.ndarray  # p * SHIFT of the cushion's pad
-    first: np.ndarray  # index of the pad's first interval in the joined spline
-    last: np.ndarray  # ... and of its last
+    last: np.ndarray  # index of the pad's last interval in the joined spline
     top: np.ndarray  # largest tabulated gap of the pad [m]
     pad: list[str]  # pad name of each cushion (for the error message)
     knots: np.ndarray  # joined, shifted log-gap knots
+    raw_knots: np.ndarray  # the same knots unshifted
     coef: np.ndarray  # (4, intervals) power coefficients, highest first
 
 
 @dataclass(frozen=True)
 class _Laws:
-    groups: list[tuple[str, Any, float, np.ndarray, np.ndarray]]  # pad, law, p_s, cols, gap0
-    ambient: Any
+    groups: list[tuple[np.ndarray, np.ndarray, Any, float, np.ndarray]]  # pos, rows, law, p_s,
+    ambient: Any  # gap0
 
 
 @dataclass(frozen=True)
 class _Arrays:
-    cols: np.ndarray
+    pos: np.ndarray
+    rows: np.ndarray
+    rows_t: np.ndarray
     gap0: np.ndarray
     f_inf: np.ndarray
-    two_k: np.ndarray
+    minus_two_k: np.ndarray
     vt: np.ndarray
-    drag_map: np.ndarray  # P: (arrays, n)
+    vt2: np.ndarray
 
 
 @dataclass(frozen=True)
 class _Chains:
-    cols: np.ndarray
+    pos: np.ndarray
+    rows: np.ndarray
+    rows_t: np.ndarray
     free0: np.ndarray  # ref_gap + dz0: the unloaded link's gap at q = 0
     load: np.ndarray  # m g0
     k_link: np.ndarray
     f_inf: np.ndarray
     wavenumber: np.ndarray
-    vt: np.ndarray
+    vt2: np.ndarray
     names: list[str]
 
 
@@ -129,105 +137,91 @@ class _Skids:
 class GapForces:
     """The vectorised force laws of one nonlinear model (see the module docstring)."""
 
-    n: int
     k_rest: np.ndarray
     damping: np.ndarray
-    rows: np.ndarray  # all elements' rows (elements, n)
     gap_cols: np.ndarray  # the gap elements (sorted, = model.gap_index)
-    gap_rows: np.ndarray  # R_g
-    f0: np.ndarray  # F at the trim per gap element (gap_cols order)
-    d0: np.ndarray  # D at the trim per array
+    base: np.ndarray  # -R_g^T F0 + P^T D0: the trim forces' part of f
+    drag_map: np.ndarray  # P: (arrays, n)
     tables: _Tables | None
     laws: _Laws | None
-    arrays: _Arrays
-    chains: _Chains
+    arrays: _Arrays | None
+    chains: _Chains | None
     skids: _Skids | None
 
     # -- the laws ----------------------------------------------------------------------------
-    def _cushions(self, delta: np.ndarray, slope: bool) -> tuple[list[np.ndarray], ...]:
-        cols, forces, slopes = [], [], []
+    def _groups(self, q: np.ndarray, v: np.ndarray, slope: bool) -> list[tuple[Any, ...]]:
+        """Per group of laws (joined tables, each untabulated pad type, the EDS arrays, the
+        chains): (positions in gap order, rows R, F, dF/d(delta) or None, D, dD/d(delta))."""
+        out: list[tuple[Any, ...]] = []
         tb = self.tables
-        if tb is not None and tb.cols.size:
-            raw = tb.gap0 + delta[:, tb.cols]
+        if tb is not None:
+            raw = q @ tb.rows_t + tb.gap0
             gaps = np.maximum(raw, CLAMP)
-            if np.any(gaps > tb.top):
+            if (gaps > tb.top).any():
                 j = int(np.argmax((gaps - tb.top).max(axis=0)))
                 raise SolverError(f"a cushion of pad '{tb.pad[j]}' opens to {gaps.max():.4g} m, "
                                   f"beyond the tabulated {tb.top[j]:.4g} m: the pod lifts off")
             x = np.log(gaps)
-            i = np.clip(np.searchsorted(tb.knots, x + tb.shift, side="right") - 1,
-                        tb.first, tb.last)
-            dx = x + tb.shift - tb.knots[i]
+            # gap >= CLAMP puts x at or above the pad's first knot; cap the last interval
+            i = np.minimum(np.searchsorted(tb.knots, x + tb.shift, side="right") - 1, tb.last)
+            dx = x - tb.raw_knots[i]
             c = tb.coef[:, i]
-            forces.append(((c[0] * dx + c[1]) * dx + c[2]) * dx + c[3])
-            if slope:
-                dfdx = (3.0 * c[0] * dx + 2.0 * c[1]) * dx + c[2]
-                slopes.append(np.where(raw > CLAMP, dfdx / gaps, 0.0))
-            cols.append(tb.cols)
+            force = ((c[0] * dx + c[1]) * dx + c[2]) * dx + c[3]
+            dfd = np.where(raw > CLAMP, ((3.0 * c[0] * dx + 2.0 * c[1]) * dx + c[2]) / gaps,
+                           0.0) if slope else None
+            out.append((tb.pos, tb.rows, force, dfd, None, None))
         if self.laws is not None:
-            for _pad, law, ps, gcols, gap0 in self.laws.groups:
-                raw = gap0 + delta[:, gcols]
+            for pos, rows, law, ps, gap0 in self.laws.groups:
+                raw = q @ rows.T + gap0
                 gaps = np.maximum(raw, CLAMP)
                 state = law.evaluate(ps, gaps.ravel(), self.laws.ambient)
-                forces.append(np.asarray(state.lift, dtype=float).reshape(gaps.shape))
-                if slope:
-                    k = np.asarray(state.stiffness, dtype=float).reshape(gaps.shape)
-                    slopes.append(np.where(raw > CLAMP, -k, 0.0))
-                cols.append(gcols)
-        return cols, forces, slopes
-
-    def _eds(self, delta: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, ...]:
+                force = np.asarray(state.lift, dtype=float).reshape(gaps.shape)
+                dfd = np.where(raw > CLAMP, -np.asarray(state.stiffness, dtype=float)
+                               .reshape(gaps.shape), 0.0) if slope else None
+                out.append((pos, rows, force, dfd, None, None))
         ar = self.arrays
-        raw = ar.gap0 + delta[:, ar.cols]
-        gaps = np.maximum(raw, CLAMP)
-        a = ar.f_inf * np.exp(-ar.two_k * gaps)
-        vv = v[:, None]
-        den = vv**2 + ar.vt**2
-        lift = a * vv**2 / den
-        drag = a * vv * ar.vt / den
-        live = raw > CLAMP
-        return lift, drag, np.where(live, -ar.two_k * lift, 0.0), np.where(live, -ar.two_k * drag,
-                                                                         0.0)
-
-    def _chain(self, delta: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if ar is not None:
+            raw = q @ ar.rows_t + ar.gap0
+            a = ar.f_inf * np.exp(ar.minus_two_k * np.maximum(raw, CLAMP))
+            vv = v[:, None]
+            v2 = vv * vv
+            den = v2 + ar.vt2
+            lift = a * (v2 / den)
+            drag = a * (vv * ar.vt / den)
+            if slope:
+                live = raw > CLAMP
+                out.append((ar.pos, ar.rows, lift, np.where(live, ar.minus_two_k * lift, 0.0),
+                            drag, np.where(live, ar.minus_two_k * drag, 0.0)))
+            else:
+                out.append((ar.pos, ar.rows, lift, None, drag, None))
         ch = self.chains
-        vv = v[:, None]
-        lift0 = ch.f_inf * vv**2 / (vv**2 + ch.vt**2)
-        gap, lift, slope = inductrack.link_balance(lift0, ch.wavenumber, ch.k_link, ch.load,
-                                                   ch.free0 + delta[:, ch.cols])
-        if np.any(gap <= CHAIN_FLOOR):
-            raise Touchdown(ch.names[int(np.argmin(gap.min(axis=0)))])
-        return lift, slope
+        if ch is not None:
+            v2 = (v * v)[:, None]
+            lift0 = ch.f_inf * (v2 / (v2 + ch.vt2))
+            gap, lift, dfd = inductrack.link_balance(lift0, ch.wavenumber, ch.k_link, ch.load,
+                                                     q @ ch.rows_t + ch.free0)
+            if (gap <= CHAIN_FLOOR).any():
+                raise Touchdown(ch.names[int(np.argmin(gap.min(axis=0)))])
+            out.append((ch.pos, ch.rows, lift, dfd, None, None))
+        return out
 
     def gap_forces(self, q: np.ndarray, v: np.ndarray, slope: bool = False
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(F per gap element, in ``gap_cols`` order [N]; D per EDS array [N]; dF/d(delta);
-        dD/d(delta)) at displacements ``q`` (instants, n) and speeds ``v`` (instants,);
-        the slopes only when ``slope`` (else empty)."""
-        delta = q @ self.rows.T
+        """(F per gap element, in ``gap_cols`` order [N]; D per EDS array [N]; dF/d(delta) per
+        gap element; dD/d(delta) per array) at displacements ``q`` (instants, n) and speeds
+        ``v`` (instants,); the slopes only when ``slope`` (else empty)."""
         nt = q.shape[0]
-        force = np.empty((nt, len(self.rows)))
-        dfd = np.zeros((nt, len(self.rows))) if slope else np.empty((0, 0))
-        cols, forces, slopes = self._cushions(delta, slope)
-        for c, f in zip(cols, forces, strict=True):
-            force[:, c] = f
-        for c, s in zip(cols, slopes, strict=False):  # slopes empty unless asked for
-            dfd[:, c] = s
-        drag = np.zeros((nt, 0))
-        ddd = np.zeros((nt, 0))
-        if self.arrays.cols.size:
-            lift, drag, sl, sd = self._eds(delta, v)
-            force[:, self.arrays.cols] = lift
+        ng = self.gap_cols.size
+        force = np.empty((nt, ng))
+        dfd = np.zeros((nt, ng)) if slope else np.empty((0, 0))
+        drag = ddd = np.zeros((nt, 0))
+        for pos, _, f, df, d, dd in self._groups(q, v, slope):
+            force[:, pos] = f
             if slope:
-                dfd[:, self.arrays.cols] = sl
-                ddd = sd
-        if self.chains.cols.size:
-            lift, sc = self._chain(delta, v)
-            force[:, self.chains.cols] = lift
-            if slope:
-                dfd[:, self.chains.cols] = sc
-        g = self.gap_cols
-        return force[:, g], drag, dfd[:, g] if slope else dfd, ddd
+                dfd[:, pos] = df
+            if d is not None:
+                drag, ddd = d, (dd if slope else ddd)
+        return force, drag, dfd, ddd
 
     def contact(self, q: np.ndarray, qd: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, ...]:
         """(F_n, F_t, gap, sliding speed) of every skid (columns) at (q, q', v)."""
@@ -247,26 +241,25 @@ class GapForces:
     # -- the generalised force and its Jacobian ----------------------------------------------
     def internal_force(self, q: np.ndarray, qd: np.ndarray, v: np.ndarray) -> np.ndarray:
         """f(q, q', v) for rows of instants (see the module docstring)."""
-        force, drag, _, _ = self.gap_forces(q, v)
-        f = -q @ self.k_rest - qd @ self.damping + (force - self.f0) @ self.gap_rows
-        if drag.shape[1]:
-            f -= (drag - self.d0) @ self.arrays.drag_map
+        f = self.base - q @ self.k_rest - qd @ self.damping
+        for _, rows, force, _, drag, _ in self._groups(q, v, False):
+            f += force @ rows
+            if drag is not None:
+                f -= drag @ self.drag_map
         if self.skids is not None:
             normal, friction, _, _ = self.contact(q, qd, v)
             f += normal @ self.skids.rows + friction @ self.skids.friction_rows
-        return np.asarray(f)
+        return f
 
     def jacobian(self, q: np.ndarray, qd: np.ndarray, v: float) -> tuple[np.ndarray, np.ndarray]:
         """(df/dq, df/dq') [SI] at one state (q, q' 1-D) and speed ``v`` (see the module
         docstring)."""
-        q2, qd2, vv = q[None], qd[None], np.array([v])
-        _, _, dfd, ddd = self.gap_forces(q2, vv, slope=True)
-        rg = self.gap_rows
-        dq = -self.k_rest + rg.T @ (dfd[0][:, None] * rg)
+        dq = -self.k_rest.copy()
         dv = -self.damping.copy()
-        if ddd.shape[1]:
-            ar = self.arrays
-            dq -= ar.drag_map.T @ (ddd[0][:, None] * self.rows[ar.cols])
+        for _, rows, _, dfd, _, ddd in self._groups(q[None], np.array([v]), True):
+            dq += rows.T @ (dfd[0][:, None] * rows)
+            if ddd is not None:
+                dq -= self.drag_map.T @ (ddd[0][:, None] * rows)
         sk = self.skids
         if sk is not None:
             gap = sk.clearance + q @ sk.rows.T
@@ -291,18 +284,39 @@ class GapForces:
         return dq, dv
 
 
-CLAMP = 1e-7  # the same floor as nonlinear.CLAMP_GAP (checked at build)
-
-
 def build_forces(model: NonlinearModel, tables: dict[str, Any], f0: np.ndarray | None = None,
                  d0: np.ndarray | None = None) -> GapForces:
     """The :class:`GapForces` of ``model`` from its parts (its ``_tables`` splines when
-    tabulated); ``f0``/``d0`` the trim forces (default zero, for the first evaluation)."""
+    tabulated).
+
+    Parameters
+    ----------
+    model : NonlinearModel
+        Its linear view, gap elements, arrays, chains, drag rows and skids.
+    tables : dict
+        Pad name -> (cubic spline of the lift in log gap, largest tabulated gap [m]); pads
+        without one use their law.
+    f0, d0 : ndarray, optional
+        The gap elements' forces (``gap_index`` order) and the arrays' drags at the trim
+        [N]; default zero (for the evaluation that finds them).
+
+    Returns
+    -------
+    GapForces
+    """
     lin = model.linear
-    n = lin.size
-    gap0_of = {i: float(lin.elements[i].gap or 0.0) for i in model.gap_index}
+    rows = lin.rows
+    where = {i: k for k, i in enumerate(model.gap_index)}
+
+    def gap0(cols: list[int]) -> np.ndarray:
+        return np.array([float(lin.elements[i].gap or 0.0) for i in cols])
+
+    def picked(cols: list[int]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r = rows[cols]
+        return np.array([where[i] for i in cols], dtype=int), r, np.ascontiguousarray(r.T)
+
     table_cols: list[int] = []
-    shift, first, last, top, pad_of, knots, coef = [], [], [], [], [], [], []
+    shift, last, top, pad_of, knots, raw, coef = [], [], [], [], [], [], []
     groups = []
     offset = 0
     for p, (pad, idx) in enumerate(model._cushions.items()):
@@ -312,65 +326,71 @@ def build_forces(model: NonlinearModel, tables: dict[str, Any], f0: np.ndarray |
             spline, t = tables[pad]
             x = np.asarray(spline.x, dtype=float)
             knots.append(x + p * SHIFT)
-            coef.append(np.asarray(spline.c, dtype=float))
-            m = x.size - 1
+            raw.append(x)
+            # one column per knot: the pad's intervals, then a never-selected one (the step
+            # to the next pad's knots), so interval and knot indices coincide
+            coef += [np.asarray(spline.c, dtype=float), np.full((4, 1), np.nan)]
             table_cols += cols
             shift += [p * SHIFT] * len(cols)
-            first += [offset] * len(cols)
-            last += [offset + m - 1] * len(cols)
+            last += [offset + x.size - 2] * len(cols)
             top += [t] * len(cols)
             pad_of += [pad] * len(cols)
-            offset += x.size  # the joined knots hold every pad's knots; intervals index them
-            coef.append(np.full((4, 1), np.nan))  # the gap between pads: never selected
+            offset += x.size
         else:
-            groups.append((pad, c0.model, c0.supply_pressure, np.array(cols),
-                           np.array([gap0_of[i] for i in cols])))
+            pos, r, _ = picked(cols)
+            groups.append((pos, r, c0.model, c0.supply_pressure, gap0(cols)))
     tb = None
     if table_cols:
-        tb = _Tables(np.array(table_cols), np.array([gap0_of[i] for i in table_cols]),
-                     np.array(shift), np.array(first), np.array(last), np.array(top), pad_of,
-                     np.concatenate(knots), np.concatenate(coef, axis=1))
+        tb = _Tables(*picked(table_cols), gap0(table_cols), np.array(shift), np.array(last),
+                     np.array(top), pad_of, np.concatenate(knots), np.concatenate(raw),
+                     np.concatenate(coef, axis=1))
     laws = _Laws(groups, model._ambient) if groups else None
-    arrays = _arrays(model, gap0_of)
-    chains = _chains(model)
-    return GapForces(n, model.K_rest, lin.C, lin.rows, np.array(model.gap_index, dtype=int),
-                     lin.rows[model.gap_index],
-                     np.zeros(len(model.gap_index)) if f0 is None else f0,
-                     np.zeros(len(model._arrays)) if d0 is None else d0,
-                     tb, laws, arrays, chains, _skid_arrays(model))
+    drag_map = _drag_map(model)
+    f0 = np.zeros(len(model.gap_index)) if f0 is None else f0
+    d0 = np.zeros(len(model._arrays)) if d0 is None else d0
+    base = -f0 @ rows[model.gap_index] + d0 @ drag_map
+    return GapForces(model.K_rest, lin.C, np.array(model.gap_index, dtype=int), base,
+                     drag_map, tb, laws, _arrays(model, picked, gap0),
+                     _chains(model, picked), _skid_arrays(model))
 
 
-def _arrays(model: NonlinearModel, gap0_of: dict[int, float]) -> _Arrays:
-    n = model.linear.size
-    els = [el for _, el, _ in model._arrays]
-    drag_map = np.zeros((len(els), n))
+def _drag_map(model: NonlinearModel) -> np.ndarray:
+    """P: each array's drag along -x on its module's surge row, less the drive's share s_i
+    of the total on every row (the module docstring of the model)."""
+    drag_map = np.zeros((len(model._arrays), model.linear.size))
     for k, (row, _) in enumerate(model._drag_rows):
         if row is not None:
             drag_map[k, row] += 1.0
-    for k, (row, _) in enumerate(model._drag_rows):  # the drive takes up s_i of the total
-        if row is not None:
             drag_map[:, row] -= model._drag_share[k]
-    return _Arrays(np.array([i for i, _, _ in model._arrays], dtype=int),
-                   np.array([gap0_of[i] for i, _, _ in model._arrays]),
+    return drag_map
+
+
+def _arrays(model: NonlinearModel, picked: Any, gap0: Any) -> _Arrays | None:
+    if not model._arrays:
+        return None
+    cols = [i for i, _, _ in model._arrays]
+    els = [el for _, el, _ in model._arrays]
+    vt = np.array([inductrack.transition_speed(el.array, el.circuit) for el in els])
+    return _Arrays(*picked(cols), gap0(cols),
                    np.array([inductrack.amplitude(el.array, el.circuit, el.length)
                              for el in els]),
-                   np.array([2.0 * el.array.wavenumber for el in els]),
-                   np.array([inductrack.transition_speed(el.array, el.circuit) for el in els]),
-                   drag_map)
+                   np.array([-2.0 * el.array.wavenumber for el in els]), vt, vt**2)
 
 
-def _chains(model: NonlinearModel) -> _Chains:
+def _chains(model: NonlinearModel, picked: Any) -> _Chains | None:
     from podsim.core.constants import G0
 
+    if not model._chains:
+        return None
     els = [el for _, el, _ in model._chains]
-    return _Chains(np.array([i for i, _, _ in model._chains], dtype=int),
+    vt = np.array([inductrack.transition_speed(el.array, el.circuit) for el in els])
+    return _Chains(*picked([i for i, _, _ in model._chains]),
                    np.array([el.ref_gap + dz0 for _, el, dz0 in model._chains]),
                    np.array([el.mass * G0 for el in els]),
                    np.array([el.link_stiffness for el in els]),
                    np.array([inductrack.amplitude(el.array, el.circuit, el.length)
                              for el in els]),
-                   np.array([el.array.wavenumber for el in els]),
-                   np.array([inductrack.transition_speed(el.array, el.circuit) for el in els]),
+                   np.array([el.array.wavenumber for el in els]), vt**2,
                    [el.name for el in els])
 
 
