@@ -38,6 +38,7 @@ from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
+from scipy.special import wrightomega
 
 from podsim.core import checks
 from podsim.core.constants import MU0
@@ -392,14 +393,11 @@ def link_balance(
     slope : ndarray
         ``dF/dc`` [N/m] <= 0.
     """
-    from scipy.special import wrightomega
-
-    a = np.asarray(lift0, dtype=np.float64)
     k2 = 2.0 * np.asarray(wavenumber, dtype=np.float64)
     kl = np.asarray(link_stiffness, dtype=np.float64)
     d = np.asarray(free_gap, dtype=np.float64) - np.asarray(load, dtype=np.float64) / kl
     with np.errstate(divide="ignore"):  # A = 0 gives ln X = -inf and omega = 0, no error
-        u = np.log(k2 * a / kl) - k2 * d
+        u = np.log(k2 * np.asarray(lift0, dtype=np.float64) / kl) - k2 * d
     w = np.asarray(wrightomega(u), dtype=np.float64)
     lift = kl * w / k2
     return d + w / k2, lift, -kl * w / (1.0 + w)

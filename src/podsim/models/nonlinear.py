@@ -218,7 +218,8 @@ class NonlinearModel:
         """Static deflection q with internal_force(q, 0, v) + b a = 0 for each (a, v) pair
         (one row per pair); NaN where a gap closes or the iteration does not settle.
 
-        Modified Newton with the linear K, all pairs at once, plus the rigid modes'
+        Modified Newton with the linear K, all unsettled pairs at once (a pair stops once its
+        step is below ``tol`` of its deflection), plus the rigid modes'
         mass-weighted projector in the iteration matrix so that a rigid mode carries no
         deflection (as in the linear quasi-static part; the drive's take-up of the drag keeps
         the rigid direction force-free)."""
@@ -233,23 +234,29 @@ class NonlinearModel:
         q = np.linalg.solve(k_aug, np.outer(a, lin.b).T).T  # the linear answer to start from
         done = np.zeros(a.size, dtype=bool)
         rows = np.array([s.row for s in self.skids]).reshape(-1, lin.size)
+        clear = np.array([s.clearance for s in self.skids])
+        active = np.arange(a.size)  # each pair iterates on its own: a settled one stops
         for _ in range(max_iter):
+            qa = q[active]
             try:
-                r = self.internal_force(q, np.zeros_like(q), v) + np.outer(a, lin.b)
+                r = self.internal_force(qa, np.zeros_like(qa), v[active]) \
+                    + np.outer(a[active], lin.b)
             except Touchdown:
                 return np.full_like(q, np.nan)
             if self.skids:  # contact springs in the iteration matrix, per pair
-                gap = np.array([s.clearance for s in self.skids]) + q @ rows.T
-                k_c = np.column_stack([s.law.normal_stiffness(gap[:, j])
-                                       for j, s in enumerate(self.skids)])
+                k_c = np.column_stack([s.law.normal_stiffness(g) for s, g in
+                                       zip(self.skids, (clear + qa @ rows.T).T, strict=True)])
                 k_it = k_aug[None] + np.einsum("pj,ja,jb->pab", k_c, rows, rows)
                 step = np.linalg.solve(k_it, r[:, :, None])[:, :, 0]
             else:
                 step = np.linalg.solve(k_aug, r.T).T
-            q = q + step
-            scale = np.maximum(np.abs(q).max(axis=1), 1e-12)
-            done = np.abs(step).max(axis=1) <= tol * scale
-            if done.all():
+            qa = qa + step
+            q[active] = qa
+            scale = np.maximum(np.abs(qa).max(axis=1), 1e-12)
+            settled = np.abs(step).max(axis=1) <= tol * scale
+            done[active[settled]] = True
+            active = active[~settled]
+            if active.size == 0:
                 break
         gaps = self.gaps(q)
         if self.skids:  # only a magnet array reaching the track closes a gap
