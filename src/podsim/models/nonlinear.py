@@ -10,7 +10,9 @@ by its tangent at the equilibrium. Here the gap elements keep their force laws:
   rotations, the same rows J as the linear view: the gaps move by ~1 mm against lever arms of
   ~10 m, so the second-order terms are ~1e-7 m);
 * a 3-DOF magnet chain passes the lift of its array at the link deflection that balances it
-  (:func:`podsim.equilibrium.array_static`), so the chain's nonlinearity is that of the EDS;
+  (the root :func:`podsim.assembly.statics.array_static` brackets, here in closed form by
+  :func:`podsim.forces.inductrack.link_balance`), so the chain's nonlinearity is that of the
+  EDS;
 * the cushion law is tabulated once per pad at its (fixed) supply pressure: a cubic spline of
   F in log(gap) on 2,000 points from 0.1 um to ten times the largest trim gap (lift within
   ~1e-7, stiffness within ~1e-4 of the law; a test checks both), because the time solver
@@ -29,6 +31,11 @@ by its tangent at the equilibrium. Here the gap elements keep their force laws:
   drag through its deflection. The 3-DOF view has no surge freedom and leaves the drag out
   (its pitch moment, a few N m, is negligible next to the maneuver's 76 kN m);
   ``drag=False`` leaves it out everywhere.
+
+**Evaluation**: the laws are evaluated vectorised over elements and instants by
+:class:`podsim.models.nonlinear_rhs.GapForces` (all constants precomputed at build, no Python
+loop per element or instant), which also gives the analytic Jacobian d f/d(q, q') that
+:class:`NonlinearSystem` hands to the stiff solvers (equations and validity in that module).
 
 Linearised at q = 0 and v = v0 this is exactly the linear view (a test checks it by finite
 differences). The force laws are those of :mod:`podsim.forces` with their validity ranges;
