@@ -46,6 +46,7 @@ has no column. The cushion and EDS damping stay the linear view's (in C), as in 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -284,6 +285,10 @@ class GapForces:
         return dq, dv
 
 
+#: (positions among the gap elements, rows, rows transposed) of some element indices
+_Picker = Callable[[list[int]], tuple[np.ndarray, np.ndarray, np.ndarray]]
+
+
 def build_forces(model: NonlinearModel, tables: dict[str, Any], f0: np.ndarray | None = None,
                  d0: np.ndarray | None = None) -> GapForces:
     """The :class:`GapForces` of ``model`` from its parts (its ``_tables`` splines when
@@ -365,7 +370,8 @@ def _drag_map(model: NonlinearModel) -> np.ndarray:
     return drag_map
 
 
-def _arrays(model: NonlinearModel, picked: Any, gap0: Any) -> _Arrays | None:
+def _arrays(model: NonlinearModel, picked: _Picker, gap0: Callable[[list[int]], np.ndarray]
+            ) -> _Arrays | None:
     if not model._arrays:
         return None
     cols = [i for i, _, _ in model._arrays]
@@ -377,7 +383,7 @@ def _arrays(model: NonlinearModel, picked: Any, gap0: Any) -> _Arrays | None:
                    np.array([-2.0 * el.array.wavenumber for el in els]), vt, vt**2)
 
 
-def _chains(model: NonlinearModel, picked: Any) -> _Chains | None:
+def _chains(model: NonlinearModel, picked: _Picker) -> _Chains | None:
     from podsim.core.constants import G0
 
     if not model._chains:
