@@ -178,6 +178,15 @@ def test_jacobian_matches_central_differences(view: str, tabulated: bool) -> Non
     assert np.abs(linear - exact).max() > 1e-3 * np.abs(exact).max()
 
 
+def test_jacobian_with_mounted_pads() -> None:
+    """Mounted pads (the cushion law on the pad's own heave freedom): the same bound at a
+    strained state."""
+    model = build_nonlinear(size("industrial-pod").replace({"pads.main.mount": MOUNT}), "3dof")
+    system = NonlinearSystem(model, mv.scurve(0.3 * G0, 10.0))
+    q, v, _ = random_states(model, 1, 0.4, seed=4)
+    assert check_jacobian(system, 2.0, np.concatenate([q[0], v[0]])) < 1e-6
+
+
 def test_jacobian_in_skid_contact() -> None:
     """Resting on the skids below the lift-off speed (contact stiffness 7e8 N/m, damping and
     friction active) and sliding into them: the same bound as above; the states keep every
