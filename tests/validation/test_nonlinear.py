@@ -163,8 +163,14 @@ def test_exact_solver_refuses_a_nonlinear_model(eq: Equilibrium) -> None:
 
 
 def test_cruise_stays_at_rest(eq: Equilibrium) -> None:
-    ds = simulate(build_nonlinear(eq, "7dof"), mv.cruise(2.0), t_end=2.0)
+    """Exactly at rest with the quasi-static cushions (f(0) = 0 by construction); with the
+    pressure states the trim pressures are the root solver's (relative residual ~1e-12), so
+    their rates at the trim are ~1e-10 Pa/s, not zero, and the pod drifts by < 1e-12 m."""
+    ds = simulate(build_nonlinear(eq, "7dof", cushions="quasi-static"), mv.cruise(2.0),
+                  t_end=2.0)
     assert np.abs(ds["displacement"].values).max() == 0.0
+    ds = simulate(build_nonlinear(eq, "7dof"), mv.cruise(2.0), t_end=2.0)
+    assert np.abs(ds["displacement"].values).max() < 1e-12
 
 
 def test_linear_path_unchanged_by_the_generalisation(eq: Equilibrium) -> None:

@@ -81,7 +81,8 @@ def test_tangent_has_the_eigenvalues_of_the_dynamic_view(eq: Equilibrium, view: 
     """The nonlinear model with pressure states, linearised at the trim by central
     differences, has the eigenvalues of the dynamic linear view, which realises the same
     K(s) in shifted pressure coordinates (PlenumCushion.state_space). Its analytic tangent
-    (NonlinearSystem.jacobian, given to the stiff solver) equals the differences. Tolerance
+    (NonlinearSystem.jacobian at the trim, given to the stiff solver) equals the differences.
+    Tolerance
     1e-5 of the largest eigenvalue: the differences of the gap laws carry ~1e-8 relative
     error, the eigen-solve amplifies it by the eigenvector condition (~1e2)."""
     model = build_nonlinear(eq, view, drag=False, tabulated=False)
@@ -96,7 +97,8 @@ def test_tangent_has_the_eigenvalues_of_the_dynamic_view(eq: Equilibrium, view: 
     assert lam.size == ref.size
     for x in ref:
         assert np.abs(lam - x).min() < 1e-5 * top
-    np.testing.assert_allclose(system.jacobian, jac, rtol=0, atol=1e-5 * np.abs(jac).max())
+    np.testing.assert_allclose(system.jacobian(0.0, np.zeros(size)), jac, rtol=0,
+                               atol=1e-5 * np.abs(jac).max())
 
 
 def test_the_trim_is_a_rest_point_with_the_pressures() -> None:

@@ -462,12 +462,19 @@ class PlenumCushion:
         pc = np.asarray(p_cavity, dtype=np.float64)
         h = np.maximum(np.asarray(gap, dtype=np.float64), 0.0)
         open_ = np.asarray(gap, dtype=np.float64) > 0.0
-        g_in = self.inlet_discharge * self.inlet_area / srt
-        g_l = self.lateral_discharge * self.lateral_area / srt
-        g_e = self.edge_discharge * self.perimeter * h / srt
-        m_in = _two_way(g_in, np.asarray(p_supply, dtype=np.float64), pb)
-        m_l = _two_way(g_l, pb, pc)
-        m_e, _, _ = _orifice(g_e, pc, ambient.pressure, GAMMA_AIR)
+        ps, pb, pc, h = np.broadcast_arrays(np.asarray(p_supply, dtype=np.float64), pb, pc, h)
+        # the three restrictions in one evaluation of the orifice law (the solver's inner
+        # loop): inlet p_s -> p_b and slot p_b -> p_c both ways, edge p_c -> p_a
+        first = np.stack([ps, pb, pc])
+        second = np.stack([pb, pc, np.full_like(pc, ambient.pressure)])
+        forward = first >= second
+        up, down = np.where(forward, first, second), np.where(forward, second, first)
+        cond = np.stack([np.full_like(h, self.inlet_discharge * self.inlet_area / srt),
+                         np.full_like(h, self.lateral_discharge * self.lateral_area / srt),
+                         self.edge_discharge * self.perimeter * h / srt])
+        m, _, _ = _orifice(cond, up, down, GAMMA_AIR)
+        m = np.where(forward, m, -m)
+        m_in, m_l, m_e = m[0], m[1], np.maximum(m[2], 0.0)
         v_c = self.plate_area * (self.cavity_depth + h)
         dpb = rt * (m_in - m_l) / self.body_volume
         dpc = (rt * (m_l - m_e) - pc * self.plate_area * np.where(open_, gap_rate, 0.0)) / v_c
@@ -490,15 +497,6 @@ class PlenumCushion:
         ps = checks.array("p_supply", p_supply, "Pa", above=ambient.pressure,
                           what="the ambient pressure")
         return np.asarray((ps - ambient.pressure) * self.footprint_area, dtype=np.float64)
-
-
-def _two_way(conductance: float, p_1: FloatArray, p_2: FloatArray) -> FloatArray:
-    """Orifice mass flow from p_1 to p_2 [kg/s], negative when p_2 > p_1 (the orifice law
-    from the higher pressure to the lower one)."""
-    forward = p_1 >= p_2
-    up, down = np.where(forward, p_1, p_2), np.where(forward, p_2, p_1)
-    m, _, _ = _orifice(conductance, up, down, GAMMA_AIR)
-    return np.where(forward, m, -m)
 
 
 _PLENUM_RULES: tuple[ValidityRule, ...] = (

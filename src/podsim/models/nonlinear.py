@@ -10,7 +10,9 @@ by its tangent at the equilibrium. Here the gap elements keep their force laws:
   rotations, the same rows J as the linear view: the gaps move by ~1 mm against lever arms of
   ~10 m, so the second-order terms are ~1e-7 m);
 * a 3-DOF magnet chain passes the lift of its array at the link deflection that balances it
-  (:func:`podsim.equilibrium.array_static`), so the chain's nonlinearity is that of the EDS;
+  (the root :func:`podsim.assembly.statics.array_static` brackets, here in closed form by
+  :func:`podsim.forces.inductrack.link_balance`), so the chain's nonlinearity is that of the
+  EDS;
 * the cushion law is tabulated once per pad at its (fixed) supply pressure: a cubic spline of
   F in log(gap) on 2,000 points from 0.1 um to ten times the largest trim gap (lift within
   ~1e-7, stiffness within ~1e-4 of the law; a test checks both), because the time solver
@@ -38,6 +40,11 @@ by its tangent at the equilibrium. Here the gap elements keep their force laws:
   drag through its deflection. The 3-DOF view has no surge freedom and leaves the drag out
   (its pitch moment, a few N m, is negligible next to the maneuver's 76 kN m);
   ``drag=False`` leaves it out everywhere.
+
+**Evaluation**: the laws are evaluated vectorised over elements and instants by
+:class:`podsim.models.nonlinear_rhs.GapForces` (all constants precomputed at build, no Python
+loop per element or instant), which also gives the analytic Jacobian d f/d(q, q') that
+:class:`NonlinearSystem` hands to the stiff solvers (equations and validity in that module).
 
 Linearised at q = 0 and v = v0 this is exactly the linear view (a test checks it by finite
 differences). The force laws are those of :mod:`podsim.forces` with their validity ranges;
@@ -77,19 +84,17 @@ this model is that quasi-static view ``model.linear``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from podsim.assembly.elements import CushionElement, MagnetElement
-from podsim.assembly.statics import array_static
 from podsim.core.errors import ArgumentError, DesignError, Problem, SolverError
 from podsim.core.kinds import ElementKind
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 from podsim.equilibrium import solve as solve_equilibrium
-from podsim.forces import inductrack
 from podsim.forces.contact import ContactLaw
 from podsim.models.kinematics import (
     X_AXIS,
@@ -98,6 +103,7 @@ from podsim.models.kinematics import (
     selection,
 )
 from podsim.models.linear import LinearModel
+from podsim.models.nonlinear_rhs import CLAMP, GapForces, SpeedCurve, Touchdown, build_forces
 from podsim.models.pressures import CushionPressures
 from podsim.models.views import _front_rear, _shares, build, placed
 
@@ -106,7 +112,10 @@ TOUCHDOWN_GAP = 1e-6
 #: Force laws are evaluated at no smaller gap than this [m] (the equilibrium solver's floor).
 #: Only trial stages of the step that finds the touchdown go below it; the cushion lift is
 #: flat there (its stiffness at 1 um is ~1e3 N/m, a thousandth of its value at the trim).
-CLAMP_GAP = 1e-7
+CLAMP_GAP = CLAMP
+
+__all__ = ["CLAMP_GAP", "TOUCHDOWN_GAP", "NonlinearModel", "NonlinearSystem", "Skid",
+           "Touchdown", "build_nonlinear"]
 
 
 @dataclass(frozen=True)
@@ -157,8 +166,17 @@ class NonlinearModel:
     pads: list[str] = field(default_factory=list)
     _drive_unit: np.ndarray | None = field(default=None, repr=False)
     dynamic: LinearModel | None = field(default=None, repr=False)
+    _forces: GapForces | None = field(default=None, repr=False)
     pressures: CushionPressures | None = field(default=None, repr=False)
-    _c_dynamic: np.ndarray | None = field(default=None, repr=False)
+    #: The force laws without the pressurised cushions, with C less their c(0): the
+    #: mechanical part of a run with pressure states.
+    _forces_dynamic: GapForces | None = field(default=None, repr=False)
+
+    @property
+    def forces(self) -> GapForces:
+        """The vectorised force laws (:mod:`podsim.models.nonlinear_rhs`)."""
+        assert self._forces is not None  # set by build_nonlinear
+        return self._forces
 
     @property
     def view(self) -> str:
@@ -189,45 +207,14 @@ class NonlinearModel:
         pressure states ``y`` the plenum cushions' lift is that of their pressures (without,
         their static law at the gap)."""
         q2 = np.atleast_2d(np.asarray(q, dtype=float))
-        nt = q2.shape[0]
-        v = np.broadcast_to(np.asarray(speed, dtype=float), (nt,))
-        delta = q2 @ self.linear.rows.T
-        gap0 = np.array([el.gap if el.gap is not None else np.nan
-                         for el in self.linear.elements])
-        force = np.zeros_like(delta)
-        for idx in self._cushions.values():
-            c0 = idx[0][1]
-            cols = [i for i, _ in idx]
-            gaps = np.maximum(gap0[cols] + delta[:, cols], CLAMP_GAP)
-            table = self._tables.get(c0.pad)
-            if table is None:
-                lift = c0.model.evaluate(c0.supply_pressure, gaps.ravel(), self._ambient).lift
-                force[:, cols] = np.asarray(lift, dtype=float).reshape(gaps.shape)
-                continue
-            spline, top = table
-            if np.any(gaps > top):
-                raise SolverError(f"a cushion of pad '{c0.pad}' opens to {gaps.max():.4g} m, "
-                                  f"beyond the tabulated {top:.4g} m: the pod lifts off")
-            force[:, cols] = spline(np.log(gaps))
-        drag = np.zeros((nt, len(self._arrays)))
-        for n, (i, el, _) in enumerate(self._arrays):
-            gap = np.maximum(gap0[i] + delta[:, i], CLAMP_GAP)
-            state = inductrack.evaluate(el.array, el.circuit, el.length, gap, v)
-            force[:, i] = np.asarray(state.lift, dtype=float)
-            drag[:, n] = np.asarray(state.drag, dtype=float)
-        for i, el, dz0 in self._chains:
-            for t in range(nt):
-                try:
-                    _, state = array_static(el, dz0 + delta[t, i], float(v[t]))
-                except SolverError as exc:  # the array would touch the track
-                    raise Touchdown(el.name) from exc
-                force[t, i] = float(state.lift)
+        v = np.broadcast_to(np.asarray(speed, dtype=float), (q2.shape[0],))
+        forces = self.forces
+        gap, drag, _, _ = forces.gap_forces(q2, v)
+        out = np.zeros((q2.shape[0], len(self.linear.elements)))
+        out[:, forces.gap_cols] = gap - self._f0[:, forces.gap_cols]
         if y is not None and self.pressures is not None:
-            force[:, self.pressures.columns] = self.pressures.lift(y)
-        out = force - self._f0
-        mask = np.ones(out.shape[1], dtype=bool)
-        mask[self.gap_index] = False
-        out[:, mask] = 0.0
+            cols = self.pressures.columns
+            out[:, cols] = self.pressures.lift(np.atleast_2d(y)) - self._f0[:, cols]
         return out, drag - self._drag0
 
     def internal_force(self, q: np.ndarray, v: np.ndarray, speed: Any,
@@ -236,42 +223,24 @@ class NonlinearModel:
         row per instant. With the pressure states ``y`` (rows: instants) the plenum cushions
         act through their pressures and their low-frequency damping c(0) is left out of C
         (the states carry it); without, the quasi-static model (static law, C with c(0))."""
-        q2, v2 = np.atleast_2d(q), np.atleast_2d(v)
-        dforce, ddrag = self.element_forces(q2, speed, y)
-        damping = self._c_dynamic if (y is not None and self._c_dynamic is not None) \
-            else self.linear.C
-        f = -q2 @ self.K_rest - v2 @ damping + dforce @ self.linear.rows
-        total = ddrag.sum(axis=1)
-        for n, (row, _) in enumerate(self._drag_rows):
-            if row is not None:  # drag along -x on the module, less the drive's take-up
-                f[:, row] -= ddrag[:, n] - self._drag_share[n] * total
-        if self.skids:
-            normal, friction, _, _ = self.contact_forces(q2, v2, speed)
-            f += normal @ np.array([s.row for s in self.skids])
-            f += friction @ np.array([s.surge_row for s in self.skids])
-            if self._drive_unit is not None:  # the drive follows the reference trajectory
-                f -= np.outer(friction.sum(axis=1), self._drive_unit)
-        return np.asarray(f)
+        q2 = np.atleast_2d(np.asarray(q, dtype=float))
+        v2 = np.atleast_2d(np.asarray(v, dtype=float))
+        sp = np.broadcast_to(np.asarray(speed, dtype=float), (q2.shape[0],))
+        if y is None or self.pressures is None:
+            return self.forces.internal_force(q2, v2, sp)
+        assert self._forces_dynamic is not None
+        p = self.pressures
+        return self._forces_dynamic.internal_force(q2, v2, sp) \
+            + p.lift(np.atleast_2d(y)) @ self.linear.rows[p.columns]
 
     def contact_forces(self, q: np.ndarray, v: np.ndarray, speed: Any
                        ) -> tuple[np.ndarray, ...]:
         """(normal force [N], friction force along x [N], gap [m], sliding speed [m/s]) of
         every skid (columns) at (q, q', speed) (rows: instants)."""
-        q2, v2 = np.atleast_2d(q), np.atleast_2d(v)
-        nt = q2.shape[0]
-        if not self.skids:
-            empty = np.zeros((nt, 0))
-            return empty, empty, empty, empty
-        rows = np.array([s.row for s in self.skids])
-        surge = np.array([s.surge_row for s in self.skids])
-        gap = np.array([s.clearance for s in self.skids]) + q2 @ rows.T
-        rate = v2 @ rows.T
-        slip = np.broadcast_to(np.asarray(speed, dtype=float), (nt,))[:, None] + v2 @ surge.T
-        normal = np.column_stack([s.law.normal_force(gap[:, k], rate[:, k])
-                                  for k, s in enumerate(self.skids)])
-        friction = np.column_stack([s.law.friction_force(normal[:, k], slip[:, k])
-                                    for k, s in enumerate(self.skids)])
-        return normal, friction, gap, slip
+        q2 = np.atleast_2d(np.asarray(q, dtype=float))
+        v2 = np.atleast_2d(np.asarray(v, dtype=float))
+        sp = np.broadcast_to(np.asarray(speed, dtype=float), (q2.shape[0],))
+        return self.forces.contact(q2, v2, sp)
 
     def rest_state(self, accel: float = 0.0) -> np.ndarray:
         """The static state [q, q' = 0, y] at the start speed under the acceleration ``accel``
@@ -313,7 +282,8 @@ class NonlinearModel:
         """Static deflection q with internal_force(q, 0, v) + b a = 0 for each (a, v) pair
         (one row per pair); NaN where a gap closes or the iteration does not settle.
 
-        Modified Newton with the linear K, all pairs at once, plus the rigid modes'
+        Modified Newton with the linear K, all unsettled pairs at once (a pair stops once its
+        step is below ``tol`` of its deflection), plus the rigid modes'
         mass-weighted projector in the iteration matrix so that a rigid mode carries no
         deflection (as in the linear quasi-static part; the drive's take-up of the drag keeps
         the rigid direction force-free)."""
@@ -328,23 +298,29 @@ class NonlinearModel:
         q = np.linalg.solve(k_aug, np.outer(a, lin.b).T).T  # the linear answer to start from
         done = np.zeros(a.size, dtype=bool)
         rows = np.array([s.row for s in self.skids]).reshape(-1, lin.size)
+        clear = np.array([s.clearance for s in self.skids])
+        active = np.arange(a.size)  # each pair iterates on its own: a settled one stops
         for _ in range(max_iter):
+            qa = q[active]
             try:
-                r = self.internal_force(q, np.zeros_like(q), v) + np.outer(a, lin.b)
+                r = self.internal_force(qa, np.zeros_like(qa), v[active]) \
+                    + np.outer(a[active], lin.b)
             except Touchdown:
                 return np.full_like(q, np.nan)
             if self.skids:  # contact springs in the iteration matrix, per pair
-                gap = np.array([s.clearance for s in self.skids]) + q @ rows.T
-                k_c = np.column_stack([s.law.normal_stiffness(gap[:, j])
-                                       for j, s in enumerate(self.skids)])
+                k_c = np.column_stack([s.law.normal_stiffness(g) for s, g in
+                                       zip(self.skids, (clear + qa @ rows.T).T, strict=True)])
                 k_it = k_aug[None] + np.einsum("pj,ja,jb->pab", k_c, rows, rows)
                 step = np.linalg.solve(k_it, r[:, :, None])[:, :, 0]
             else:
                 step = np.linalg.solve(k_aug, r.T).T
-            q = q + step
-            scale = np.maximum(np.abs(q).max(axis=1), 1e-12)
-            done = np.abs(step).max(axis=1) <= tol * scale
-            if done.all():
+            qa = qa + step
+            q[active] = qa
+            scale = np.maximum(np.abs(qa).max(axis=1), 1e-12)
+            settled = np.abs(step).max(axis=1) <= tol * scale
+            done[active[settled]] = True
+            active = active[~settled]
+            if active.size == 0:
                 break
         gaps = self.gaps(q)
         if self.skids:  # only a magnet array reaching the track closes a gap
@@ -358,45 +334,86 @@ class NonlinearModel:
 @dataclass(frozen=True)
 class NonlinearSystem:
     """x' = f(t, x) of a :class:`NonlinearModel` under a maneuver: q'' from the internal
-    force at v0 + Delta v(t) plus b a(t)."""
+    force at v0 + Delta v(t) plus b a(t), with its analytic Jacobian.
+
+    Everything constant is precomputed here: M^-1, M^-1 b, the speed curve v(t) as scalar
+    piecewise quadratics (the same formula as :meth:`Profile.speed`), and the rows and trim
+    gaps of the touchdown event, so a call costs the force laws' few array operations.
+    """
 
     model: NonlinearModel
     profile: Any
+    _m_inv: np.ndarray = field(init=False, repr=False)
+    _b: np.ndarray = field(init=False, repr=False)
+    _speed: SpeedCurve = field(init=False, repr=False)
+    _event_rows: np.ndarray = field(init=False, repr=False)
+    _event_gap0: np.ndarray = field(init=False, repr=False)
+    _event_gain: np.ndarray = field(init=False, repr=False)
+    #: (dy'/dq, dy'/dq', dy'/dy, M^-1 df/dy) at the trim, with pressure states
+    _tangent: tuple[np.ndarray, ...] = field(init=False, repr=False, default=())
 
-    @property
-    def jacobian(self) -> np.ndarray:
-        """The state matrix at the trim: an approximate Jacobian for implicit solvers (the
-        linear view's, with the pressure states' own tangent where the model has them)."""
-        model, lin = self.model, self.model.linear
-        n = lin.size
-        p = model.pressures
-        if p is None:
-            return np.block([[np.zeros((n, n)), np.eye(n)],
-                             [-np.linalg.solve(lin.M, lin.K), -np.linalg.solve(lin.M, lin.C)]])
-        assert model._c_dynamic is not None
-        cols = p.columns
-        rows = lin.rows[cols] * np.array([lin.elements[int(i)].gap_gain for i in cols])[:, None]
-        k_gap = np.array([lin.elements[int(i)].stiffness for i in cols])
-        a_yy, a_yh, a_yr, f_y = p.tangent(np.array([lin.elements[int(i)].gap for i in cols]))
-        # the pressurised cushions act through y: their static stiffness leaves K
-        k_dyn = lin.K - (rows.T * k_gap) @ rows
+    def __post_init__(self) -> None:
+        lin = self.model.linear
         m_inv = np.linalg.inv(lin.M)
-        return np.block([
-            [np.zeros((n, n)), np.eye(n), np.zeros((n, p.size))],
-            [-m_inv @ k_dyn, -m_inv @ model._c_dynamic, m_inv @ lin.rows[cols].T @ f_y],
-            [a_yh @ rows, a_yr @ rows, a_yy]])
+        set_ = object.__setattr__  # frozen: derived fields are set once, here
+        set_(self, "_m_inv", m_inv)
+        set_(self, "_b", m_inv @ lin.b)
+        set_(self, "_speed", SpeedCurve.of(self.profile))
+        index = self.model.gap_index
+        if self.model.skids:  # only a magnet array reaching the track stops the run
+            index = [i for i in index if lin.elements[i].kind.is_magnet]
+        set_(self, "_event_rows", lin.rows[index].T.copy())
+        set_(self, "_event_gap0", np.array([lin.elements[i].gap for i in index], dtype=float))
+        set_(self, "_event_gain", np.array([lin.elements[i].gap_gain for i in index],
+                                           dtype=float))
+        p = self.model.pressures
+        if p is not None:  # the pressure states' tangent at the trim, for the Jacobian
+            cols = p.columns
+            gain = np.array([lin.elements[int(i)].gap_gain for i in cols])
+            a_yy, a_yh, a_yr, f_y = p.tangent(np.array([lin.elements[int(i)].gap
+                                                        for i in cols]))
+            rows = lin.rows[cols] * gain[:, None]
+            set_(self, "_tangent", (a_yh @ rows, a_yr @ rows, a_yy,
+                                    m_inv @ lin.rows[cols].T @ f_y))
+
+    def speed(self, t: float) -> float:
+        """v(t) = v(0) + Delta v(t) [m/s]."""
+        return self.model.speed + self._speed(t)
 
     def derivative(self, t: float, x: np.ndarray, a: float) -> np.ndarray:
-        model, lin = self.model, self.model.linear
-        n = lin.size
-        speed = model.speed + float(self.profile.speed(t))
+        model = self.model
+        n = model.linear.size
+        sp = np.array([self.speed(t)])
         if model.pressures is None:
-            f = model.internal_force(x[:n], x[n:], speed)[0] + lin.b * a
-            return np.concatenate([x[n:], np.linalg.solve(lin.M, f)])
-        q, v, y = x[:n], x[n:2 * n], x[2 * n:]
-        f = model.internal_force(q, v, speed, y)[0] + lin.b * a
-        return np.concatenate([v, np.linalg.solve(lin.M, f),
+            f = model.forces.internal_force(x[None, :n], x[None, n:], sp)[0]
+            return np.concatenate([x[n:], self._m_inv @ f + self._b * a])
+        q, v, y = x[None, :n], x[None, n:2 * n], x[None, 2 * n:]
+        f = model.internal_force(q, v, sp, y)[0]
+        return np.concatenate([x[n:2 * n], self._m_inv @ f + self._b * a,
                                model.pressure_rates(q, v, y)[0]])
+
+    def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
+        """d x'/d x = [[0, I], [M^-1 df/dq, M^-1 df/dq']] at (t, x): the force laws' own
+        stiffness and damping derivatives (:meth:`GapForces.jacobian`). With pressure states
+        the mechanical part is exact and the pressures' rows and their coupling are the
+        tangent at the trim (an approximate Jacobian only slows the stiff solver's Newton
+        iteration; it does not change the answer)."""
+        model = self.model
+        n = model.linear.size
+        if model.pressures is None:
+            dq, dv = model.forces.jacobian(x[:n], x[n:], self.speed(t))
+            out = np.zeros((2 * n, 2 * n))
+        else:
+            assert model._forces_dynamic is not None
+            dq, dv = model._forces_dynamic.jacobian(x[:n], x[n:2 * n], self.speed(t))
+            out = np.zeros((model.state_size,) * 2)
+            y_q, y_v, y_y, f_y = self._tangent
+            out[n:2 * n, 2 * n:] = f_y
+            out[2 * n:, :n], out[2 * n:, n:2 * n], out[2 * n:, 2 * n:] = y_q, y_v, y_y
+        out[:n, n:2 * n] = np.eye(n)
+        out[n:2 * n, :n] = self._m_inv @ dq
+        out[n:2 * n, n:2 * n] = self._m_inv @ dv
+        return out
 
     def closest(self, x: np.ndarray) -> str:
         """Name of the gap element with the smallest gap in state ``x``."""
@@ -407,22 +424,11 @@ class NonlinearSystem:
         """Event function: the smallest gap minus :data:`TOUCHDOWN_GAP` (zero at touchdown).
         With skids only the magnet gaps count (the skids carry the pod onto the guideway);
         1.0 when there are none (the event never fires)."""
-        gaps = self.model.gaps(x[: self.model.linear.size])[0]
-        if self.model.skids:
-            lin = self.model.linear
-            gaps = gaps[[k for k, i in enumerate(self.model.gap_index)
-                         if lin.elements[i].kind.is_magnet]]
-            if gaps.size == 0:
-                return 1.0
+        if self._event_gap0.size == 0:
+            return 1.0
+        gaps = self._event_gap0 + self._event_gain * (x[: self.model.linear.size]
+                                                      @ self._event_rows)
         return float(gaps.min() - TOUCHDOWN_GAP)
-
-
-class Touchdown(SolverError):
-    """A 3-DOF magnet chain's array would touch the track: its link balance has no root."""
-
-    def __init__(self, element: str) -> None:
-        super().__init__(f"magnet array '{element}' touches the track")
-        self.element = element
 
 
 def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool = True,
@@ -507,23 +513,36 @@ def build_nonlinear(source: Design | Equilibrium, view: str = "7dof", drag: bool
         if tabulated else {}
     skids = _skids(eq, lin)
     rest = (cushions_of, arrays, chains, drag_rows, share, parts.ambient, tables)
+    unit = _drive_unit(lin) if skids else None
     model = NonlinearModel(lin, k_rest, gap_index, speed, *rest,
-                           np.zeros((1, len(lin.elements))), np.zeros((1, len(arrays))))
+                           np.zeros((1, len(lin.elements))), np.zeros((1, len(arrays))),
+                           speed, skids, pads, unit)
+    model = replace(model, _forces=build_forces(model, tables))
     f0, d0 = model.element_forces(np.zeros(lin.size), speed)
     start = speed if start_speed is None else float(start_speed)
-    pressures, c_dyn = None, None
-    if cushions == "dynamic":
-        flat = [pair for idx in cushions_of.values() for pair in idx]
-        gaps = np.array([float(lin.elements[i].gap or 0.0) for i, _ in flat])
-        pressures = CushionPressures.of(flat, gaps, parts.ambient)
-    if pressures is not None:
-        c_dyn = lin.C.copy()
-        for i in pressures.columns:  # the states carry the cushion's damping
-            el, row = lin.elements[int(i)], lin.rows[int(i)]
-            c_dyn -= el.damping * np.outer(row, row)
-    return NonlinearModel(lin, k_rest, gap_index, start, *rest, f0, d0, speed, skids, pads,
-                          _drive_unit(lin) if skids else None, build(eq, view),
-                          pressures, c_dyn)
+    model = NonlinearModel(lin, k_rest, gap_index, start, *rest, f0, d0, speed, skids, pads,
+                           unit, build(eq, view))
+    model = replace(model, _forces=build_forces(model, tables, f0[0, gap_index], d0[0]))
+    if cushions == "quasi-static":
+        return model
+    flat = [pair for idx in cushions_of.values() for pair in idx]
+    gaps = np.array([float(lin.elements[i].gap or 0.0) for i, _ in flat])
+    pressures = CushionPressures.of(flat, gaps, parts.ambient)
+    if pressures is None:
+        return model
+    # The mechanical part without the pressurised cushions: their laws leave the groups and
+    # their c(0) leaves C; the trim forces (the base) keep them, the pressures' lift adds back.
+    held = {int(i) for i in pressures.columns}
+    c_dyn = lin.C.copy()
+    for i in held:
+        el, row = lin.elements[i], lin.rows[i]
+        c_dyn -= el.damping * np.outer(row, row)
+    others = {pad: [(i, c) for i, c in idx if i not in held] for pad, idx in cushions_of.items()}
+    bare = replace(model, _cushions={pad: idx for pad, idx in others.items() if idx},
+                   linear=replace(lin, C=c_dyn))
+    left = {pad: tables[pad] for pad in bare._cushions if pad in tables}
+    mech = build_forces(bare, left, f0[0, gap_index], d0[0])
+    return replace(model, pressures=pressures, _forces_dynamic=mech)
 
 
 def _pads_of(lin: LinearModel, eq: Equilibrium) -> list[str]:
