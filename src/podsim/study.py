@@ -40,11 +40,12 @@ if TYPE_CHECKING:
     from podsim.api import DesignLike
     from podsim.design.schema import Design
     from podsim.equilibrium import Equilibrium
-    from podsim.fitness.measure import ManeuverGaps
+    from podsim.fitness.measure import ManeuverGaps, SpeedSweep
     from podsim.fitness.verdict import Verdict
     from podsim.models.nonlinear import NonlinearModel
     from podsim.report.tables import StiffnessRow
     from podsim.sizing import SizingReport
+    from podsim.verify.cache import Cached
     from podsim.verify.compare import Verification
 
 #: The directions a study can run.
@@ -55,11 +56,18 @@ SKIPPABLE = ("nonlinear", "verification", "figures")
 KEEP = ("summary", "signals", "full")
 #: The views the study analyses; the maneuvers run on the last.
 VIEWS = ("3dof", "7dof")
-#: The steps, in the order they finish (the nonlinear reruns and the verification run beside
-#: the claims and figures when ``jobs`` > 1, and after them otherwise).
+#: The steps, in the order they are reported (the independent parts run beside the linear
+#: maneuvers, the claims and the figures; their steps are reported as their results are
+#: collected).
 _STEPS = ("load and size", "sizing report", "static equilibrium", "modes", "maneuvers",
           "claims", "figures", "nonlinear check", "verification (MuJoCo, sympy)", "verdict",
           "reports", "write results")
+
+
+def default_jobs() -> int:
+    """Two processes, or one on a one-core machine: the study's parts are about two
+    processes' worth of work, and each worker costs its own start-up and memory."""
+    return min(2, os.cpu_count() or 1)
 
 
 def _finite(value: Any) -> bool:
@@ -103,10 +111,12 @@ class StudySettings(Result):
                                  metadata=note("parts left out: any of 'nonlinear' (the "
                                                "nonlinear rerun of each maneuver), "
                                                "'verification' (MuJoCo and sympy), 'figures'"))
-    jobs: int = field(default=1,
-                      metadata=note("worker processes for the independent parts (the nonlinear "
-                                    "reruns and the verification); 1 runs everything in this "
-                                    "process"))
+    jobs: int = field(default_factory=lambda: default_jobs(),
+                      metadata=note("processes working at once on the independent parts (the "
+                                    "nonlinear reruns, the verification, the damping sweep, "
+                                    "the figures): this one and jobs - 1 workers; 1 runs "
+                                    "everything in this process (default: 2, 1 on a one-core "
+                                    "machine)"))
     keep: str = field(default="summary",
                       metadata=note("what results.nc holds: 'summary', 'signals' or 'full'"))
     twin: str | None = field(default=None,
@@ -196,10 +206,14 @@ class StudySummary(Result):
     verification_skipped: str | None = field(metadata=note("why the verification was not run"))
     verdict: Verdict | None = field(
         default=None, metadata=note("is the pod fit to run? (the report's first section)"))
+    verification_source: dict[str, str] | None = field(
+        default=None, metadata=note("where each view's verification came from: computed, or "
+                                    "read from the verification cache"))
 
 
 def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = StudySettings(),
-              progress: ProgressCallback | None = None) -> StudySummary:
+              progress: ProgressCallback | None = None, *,
+              cache: bool | str | os.PathLike[str] = True) -> StudySummary:
     """Run every analysis on ``design`` and write the results to ``out_dir``.
 
     Parameters
@@ -213,6 +227,11 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
         What to run.
     progress : callable, optional
         Called with a :class:`~podsim.core.progress.Progress` at each step.
+    cache : bool or path
+        Where the verification (MuJoCo, sympy) is cached by design: True the default folder
+        (:func:`podsim.verify.cache.default_folder`), a path that folder, False no cache. A
+        cached result is the one the same code and engines computed for the same design; the
+        summary's ``verification_source`` says which views came from it.
 
     Returns
     -------
@@ -222,7 +241,7 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     Raises
     ------
     ArgumentError
-        When ``settings`` is not a StudySettings.
+        When ``settings`` is not a StudySettings, or ``cache`` is neither a bool nor a path.
     DesignError
         For a design that is invalid or cannot levitate (nothing is written then).
     SolverError
@@ -259,6 +278,7 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     if not isinstance(settings, StudySettings):
         raise ArgumentError(Problem("settings", type(settings).__name__,
                                     "must be a podsim.study.StudySettings"))
+    cache_dir = _cache_folder(cache)
     check_folder(out_dir, "out_dir")
 
     def step(name: str, detail: str = "") -> None:
@@ -277,38 +297,51 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     profiles = [maneuvers.standard(kind, settings.mean_accel, settings.duration,
                                    direction == "braking", settings.jerk)
                 for direction in settings.directions for kind in settings.profiles]
-    runs: dict[str, xr.Dataset] = {}
-    entries = []
     cabin = cabin_points(explicit)
-    for n, profile in enumerate(profiles, start=1):
-        step("maneuvers", f"{profile.name} ({n}/{len(profiles)})")
-        runs[profile.name], found = run(models[VIEWS[-1]], profile, t_end=settings.t_end,
-                                        allow_unstable=settings.allow_unstable, points=cabin)
-        entries.append(found)
     with _Parts(explicit, equilibrium, settings.jobs) as parts:
+        # The parts that need only the design start first, the longest first, so the
+        # workers are busy while this process runs the linear maneuvers.
+        views = [] if "verification" in settings.skip else [
+            parts.submit(_verification, view, cache_dir) for view in VIEWS]
+        sweep = parts.submit(_speed_sweep)
         checks = ([] if "nonlinear" in settings.skip else
                   [parts.submit(_nonlinear_check, p, settings.t_end, settings.allow_unstable,
                                 cabin) for p in profiles])
-        views = [] if "verification" in settings.skip else [
-            parts.submit(_verification, view) for view in VIEWS]
+        runs: dict[str, xr.Dataset] = {}
+        entries = []
+        for n, profile in enumerate(profiles, start=1):
+            step("maneuvers", f"{profile.name} ({n}/{len(profiles)})")
+            runs[profile.name], found = run(models[VIEWS[-1]], profile, t_end=settings.t_end,
+                                            allow_unstable=settings.allow_unstable,
+                                            points=cabin)
+            entries.append(found)
         step("claims")
         claims = check(runs)
-        figures: dict[str, bytes] = {}
+        names: list[str] = []
+        drawn = []
         if "figures" not in settings.skip:
-            from podsim.report.figures import study_figures
+            from podsim.report.figures import figure_runs, study_figure_names
 
+            names = study_figure_names(runs)
             step("figures")
-            figures = study_figures(explicit, equilibrium, modal, runs)
+            drawn = [parts.submit(_figure, name, modal, figure_runs(name, runs))
+                     for name in names]
+        # This process takes the parts no worker has started yet, from the last submitted
+        # (the figures first, then nonlinear checks): every process stays busy to the end.
+        parts.help()
+        figures = dict(zip(names, parts.collect(drawn, lambda n: None), strict=True))
         nonlinear = parts.collect(checks, lambda n: step(
             "nonlinear check", f"{profiles[n].name} ({n + 1}/{len(profiles)})"))
         verified = parts.collect(views, lambda n: step("verification (MuJoCo, sympy)",
                                                        VIEWS[n]))
+        (swept,) = parts.collect([sweep], lambda n: None)
     if nonlinear:
         entries = [_with_check(e, c) for (c, _), e in zip(nonlinear, entries, strict=True)]
-    verification, skipped = _verification_result(verified)
+    verification, skipped, sources = _verification_result(verified)
     step("verdict")
     verdict = _verdict(explicit, twin, equilibrium, settings, profiles,
                        [g for _, g in nonlinear] if "nonlinear" not in settings.skip else [],
+                       swept,
                        lambda event: step("verdict", f"{event.step} {event.detail}".strip()))
     every = [*sizing.warnings, *equilibrium.warnings,
              *(w for m in modal.values() for w in m.warnings), *warnings(entries)]
@@ -318,7 +351,8 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
         podsim_version=podsim_version(), settings=settings, sizing=sizing,
         equilibrium=equilibrium, stiffness=stiffness_rows(models[VIEWS[-1]]), modes=modal,
         maneuvers=entries, claims=claims, warnings=list(dict.fromkeys(every)),
-        verification=verification, verification_skipped=skipped, verdict=verdict)
+        verification=verification, verification_skipped=skipped, verdict=verdict,
+        verification_source=sources)
     step("reports")
     files: dict[str, Any] = {
         "design.toml": dumps(explicit),
@@ -331,6 +365,20 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     step("write results", f"{len(files)} files to {out_dir}")
     write_folder(out_dir, files, "out_dir")
     return summary
+
+
+def _cache_folder(cache: bool | str | os.PathLike[str]) -> Path | None:
+    """The verification cache folder ``cache`` names (None: no cache)."""
+    from podsim.verify.cache import default_folder
+
+    if cache is True:
+        return default_folder()
+    if cache is False:
+        return None
+    if isinstance(cache, str | os.PathLike) and os.fspath(cache).strip():
+        return Path(os.fspath(cache)).expanduser()
+    raise ArgumentError(Problem("cache", cache, "must be True (the default folder), False (no "
+                                "cache) or a folder's path"))
 
 
 def _twin(source: DesignLike, settings: StudySettings) -> Design | None:
@@ -349,13 +397,13 @@ def _twin(source: DesignLike, settings: StudySettings) -> Design | None:
 
 def _verdict(explicit: Design, twin: Design | None, equilibrium: Equilibrium,
              settings: StudySettings, profiles: list[Profile], gaps: list[ManeuverGaps],
-             progress: ProgressCallback) -> Verdict:
-    """The verdict from the study's own trim and nonlinear runs (none when they were
-    skipped: the gap criteria are then not measured); the twin, when asked for, is measured
-    in full with the study's maneuvers."""
+             sweep: SpeedSweep, progress: ProgressCallback) -> Verdict:
+    """The verdict from the study's own trim, damping sweep and nonlinear runs (none when
+    they were skipped: the gap criteria are then not measured); the twin, when asked for, is
+    measured in full with the study's maneuvers."""
     from podsim.fitness.run import check_design
 
-    return check_design(explicit, twin=twin, equilibrium=equilibrium, gaps=gaps,
+    return check_design(explicit, twin=twin, equilibrium=equilibrium, gaps=gaps, sweep=sweep,
                         profiles=profiles if "nonlinear" not in settings.skip else [],
                         jobs=settings.jobs, progress=progress, t_end=settings.t_end)
 
@@ -366,15 +414,18 @@ def _with_check(entry: RunSummary, found: RunMeasures) -> RunSummary:
     return replace(entry, nonlinear_check=found)
 
 
-def _verification_result(found: list[Verification | str]
-                         ) -> tuple[dict[str, Verification] | None, str | None]:
+def _verification_result(found: list[Cached | str]
+                         ) -> tuple[dict[str, Verification] | None, str | None,
+                                    dict[str, str] | None]:
+    """The verification per view, why it was not run, and where each view's came from."""
     if not found:
-        return None, "skipped by the study's settings"
+        return None, "skipped by the study's settings", None
     reasons = [r for r in found if isinstance(r, str)]
     if reasons:
-        return None, reasons[0]
-    return {view: v for view, v in zip(VIEWS, found, strict=True)
-            if not isinstance(v, str)}, None
+        return None, reasons[0], None
+    done = {view: v for view, v in zip(VIEWS, found, strict=True) if not isinstance(v, str)}
+    return ({view: v.result for view, v in done.items()}, None,
+            {view: v.source for view, v in done.items()})
 
 
 # ------------------------------------------------------------- the independent parts
@@ -427,17 +478,32 @@ def _nonlinear_check(context: _Context, profile: Profile, t_end: float,
     return measures(ds), maneuver_gaps(profile.name, ds)
 
 
-def _verification(context: _Context, view: str) -> Verification | str:
-    """The paper's Table 2 check of ``view``, or why it cannot run (MuJoCo or sympy missing:
-    the ``verify`` extra)."""
+def _verification(context: _Context, view: str, cache: Path | None) -> Cached | str:
+    """The paper's Table 2 check of ``view`` (from the cache in ``cache`` when it holds it),
+    or why it cannot run (MuJoCo or sympy missing: the ``verify`` extra)."""
     from podsim.core.errors import MissingDependency
 
     try:
-        from podsim.verify.compare import verify
+        from podsim.verify.cache import cached_verify
 
-        return verify(context.trim(), view)
+        return cached_verify(context.trim(), view, cache)
     except MissingDependency as exc:
         return str(exc)
+
+
+def _speed_sweep(context: _Context) -> SpeedSweep:
+    """The verdict's damping sweep from lift-off to cruise."""
+    from podsim.fitness.measure import speed_sweep
+
+    return speed_sweep(context.design)
+
+
+def _figure(context: _Context, name: str, modal: dict[str, ModalResult],
+            runs: dict[str, xr.Dataset] | None) -> bytes:
+    """One figure of the study as PNG bytes."""
+    from podsim.report.figures import study_figure
+
+    return study_figure(name, context.design, context.trim(), modal, runs)
 
 
 def _in_worker(func: Callable[..., Any], *args: Any) -> Any:
@@ -446,21 +512,28 @@ def _in_worker(func: Callable[..., Any], *args: Any) -> Any:
 
 
 class _Parts:
-    """Runs the independent parts in this process (``jobs`` 1) or in ``jobs`` worker
-    processes; either way the results come back in the order they were submitted and are
-    the same, since every process computes them from the same explicit design."""
+    """Runs the independent parts in this process (``jobs`` 1) or in this process and
+    ``jobs`` - 1 worker processes; either way the results come back in the order they were
+    submitted and are the same, since every process computes them from the same explicit
+    design.
+
+    Parts go to the workers' queue as they are submitted; :meth:`help` has this process take
+    the ones no worker has started yet, the last submitted first, so no process idles while
+    work is waiting."""
 
     def __init__(self, design: Design, equilibrium: Equilibrium, jobs: int) -> None:
         self.local = _Context(design, equilibrium)
         self.jobs = jobs
         self.pool: ProcessPoolExecutor | None = None
+        self.tasks: list[_Task] = []
 
     def __enter__(self) -> _Parts:
         if self.jobs > 1:
             import multiprocessing
 
             # "spawn": a fresh interpreter per worker, safe whatever threads this one runs.
-            self.pool = ProcessPoolExecutor(self.jobs, multiprocessing.get_context("spawn"),
+            self.pool = ProcessPoolExecutor(self.jobs - 1,
+                                            multiprocessing.get_context("spawn"),
                                             initializer=_start_worker,
                                             initargs=(self.local.design,))
         return self
@@ -469,21 +542,49 @@ class _Parts:
         if self.pool is not None:
             self.pool.shutdown(wait=True, cancel_futures=True)
 
-    def submit(self, func: Callable[..., Any], *args: Any) -> Future[Any] | tuple[Any, ...]:
-        """Start ``func(context, *args)`` in a worker, or hold it to run in this process."""
-        if self.pool is not None:
-            return self.pool.submit(_in_worker, func, *args)
-        return (func, *args)
+    def submit(self, func: Callable[..., Any], *args: Any) -> _Task:
+        """Queue ``func(context, *args)`` for a worker, or hold it to run in this process."""
+        future = self.pool.submit(_in_worker, func, *args) if self.pool is not None else None
+        task = _Task(func, args, future)
+        self.tasks.append(task)
+        return task
 
-    def collect(self, tasks: list[Future[Any] | tuple[Any, ...]],
-                done: Callable[[int], None]) -> list[Any]:
+    def help(self) -> None:
+        """Run here every queued part that no worker has started, the last submitted first
+        (a worker takes them from the front)."""
+        for task in reversed(self.tasks):
+            if task.future is not None and task.future.cancel():
+                task.future = None
+            if task.future is None and not task.ran:
+                task.run(self.local)
+
+    def collect(self, tasks: list[_Task], done: Callable[[int], None]) -> list[Any]:
         """The results of ``tasks`` in order; ``done(i)`` as task ``i`` is collected."""
         out = []
         for i, task in enumerate(tasks):
-            if isinstance(task, Future):
-                out.append(task.result())
-            else:
-                func, *args = task
-                out.append(func(self.local, *args))
+            out.append(task.result(self.local))
             done(i)
         return out
+
+
+@dataclass
+class _Task:
+    """A part: queued for a worker (``future``), or to run in this process."""
+
+    func: Callable[..., Any]
+    args: tuple[Any, ...]
+    future: Future[Any] | None
+    ran: bool = False
+    value: Any = None
+
+    def run(self, context: _Context) -> None:
+        self.value = self.func(context, *self.args)
+        self.ran = True
+        self.args = ()  # drop the inputs (a figure's runs) once used
+
+    def result(self, context: _Context) -> Any:
+        if self.future is not None:
+            return self.future.result()
+        if not self.ran:
+            self.run(context)
+        return self.value

@@ -19,7 +19,16 @@ def test_defaults_are_the_default_maneuver() -> None:
         DEFAULT.mean_accel, DEFAULT.duration, DEFAULT.t_end, DEFAULT.jerk)
     assert s.profiles == ("cruise", "constant", "linear", "scurve")
     assert s.directions == ("accelerating", "braking")
-    assert s.skip == frozenset() and s.jobs == 1 and s.keep == "summary"
+    assert s.skip == frozenset() and s.keep == "summary"
+
+
+def test_default_jobs_are_two_processes_or_one_on_one_core(monkeypatch: pytest.MonkeyPatch
+                                                            ) -> None:
+    import podsim.study as study
+
+    for cores, jobs in ((None, 1), (1, 1), (2, 2), (16, 2)):
+        monkeypatch.setattr(study.os, "cpu_count", lambda cores=cores: cores)
+        assert study.default_jobs() == jobs and StudySettings().jobs == jobs
 
 
 def test_sequences_and_numbers_are_normalised() -> None:

@@ -383,7 +383,9 @@ def study_cmd(
     skip: Annotated[str, typer.Option(
         "--skip", help="Parts to leave out, comma-separated: nonlinear, verification, "
                        "figures (default: none).", show_default=False)] = "",
-    jobs: Annotated[int, typer.Option("--jobs", help="Maneuvers run at once.")] = 1,
+    jobs: Annotated[int | None, typer.Option(
+        "--jobs", help="Processes working at once (default: 2, 1 on a one-core machine).",
+        show_default=False)] = None,
     keep: Annotated[str, typer.Option(
         "--keep", help="What to write of the runs: summary, signals or full.")] = "summary",
     twin: Annotated[str | None, typer.Option(
@@ -394,6 +396,11 @@ def study_cmd(
         "--allow-unstable", help="Run an unstable operating point anyway (refused otherwise, "
                                  "naming its growing modes); the runs are marked unstable.")
     ] = False,
+    cache: Annotated[bool, typer.Option(
+        "--cache/--no-cache", help="Read and store the MuJoCo and sympy verification in the "
+                                   "cache folder ($PODSIM_CACHE_DIR, else the user's cache "
+                                   "folder), keyed by design, code and engine versions.")
+    ] = True,
     design_option: Annotated[str | None, typer.Option(
         "--design", hidden=True, help="Deprecated: give the design as the first argument.")
     ] = None,
@@ -430,7 +437,7 @@ def study_cmd(
         settings.profiles, settings.duration, jerk=given["jerk"], t_end=settings.t_end),
         STUDY_OPTIONS)
     with common.progress_line() as progress:
-        run_study(design or DEFAULT_DESIGN, out_path, settings, progress=progress)
+        run_study(design or DEFAULT_DESIGN, out_path, settings, progress=progress, cache=cache)
     shown = sorted(p.name + ("/" if p.is_dir() else "") for p in out_path.iterdir())
     say(f"study written to {out_path}/ ({', '.join(shown)})")
 

@@ -142,7 +142,8 @@ def measure(design: Design, *, equilibrium: Equilibrium | None = None,
             gaps: Sequence[ManeuverGaps] | None = None,
             profiles: Sequence[Profile] | None = None, t_end: float = DEFAULT.t_end,
             jobs: int = 1, progress: ProgressCallback | None = None,
-            label: str = "", start: int = 0, total: int | None = None) -> Measurement:
+            label: str = "", start: int = 0, total: int | None = None,
+            sweep: SpeedSweep | None = None) -> Measurement:
     """Every value the criteria judge, for one explicit design.
 
     Parameters
@@ -152,6 +153,9 @@ def measure(design: Design, *, equilibrium: Equilibrium | None = None,
         The design's trim when the caller has it.
     gaps : sequence of ManeuverGaps, optional
         The maneuvers when the caller has run them (a study); otherwise ``profiles`` are run.
+    sweep : SpeedSweep, optional
+        The damping sweep (:func:`~podsim.fitness.measure.speed_sweep`) when the caller has
+        it; otherwise it is computed.
     profiles : sequence of Profile, optional
         Default :func:`default_profiles`; empty: no maneuvers (their criteria are then not
         measured).
@@ -184,7 +188,8 @@ def measure(design: Design, *, equilibrium: Equilibrium | None = None,
     eq = equilibrium if equilibrium is not None else solve(design)
     values = static_values(eq)
     step(2, "modal damping from lift-off to cruise")
-    sweep = speed_sweep(design)
+    if sweep is None:
+        sweep = speed_sweep(design)
     values += damping_values(sweep)
     if gaps is None:
         gaps = [] if not todo else run_maneuvers(design, todo, t_end, jobs,
@@ -212,7 +217,8 @@ def check_design(design: Design, criteria: Criteria | None = None, *,
                  twin: Design | None = None, equilibrium: Equilibrium | None = None,
                  gaps: Sequence[ManeuverGaps] | None = None,
                  profiles: Sequence[Profile] | None = None, t_end: float = DEFAULT.t_end,
-                 jobs: int = 1, progress: ProgressCallback | None = None) -> Verdict:
+                 jobs: int = 1, progress: ProgressCallback | None = None,
+                 sweep: SpeedSweep | None = None) -> Verdict:
     """Measure ``design`` (and its cushion-law ``twin``) and judge it.
 
     Parameters
@@ -223,8 +229,9 @@ def check_design(design: Design, criteria: Criteria | None = None, *,
     twin : Design, optional
         The same pod with the other cushion law; its cushion-dependent values are shown beside
         the design's.
-    equilibrium, gaps : optional
-        What the caller already computed for ``design`` (a study's trim and nonlinear runs).
+    equilibrium, gaps, sweep : optional
+        What the caller already computed for ``design`` (a study's trim, nonlinear runs and
+        :func:`~podsim.fitness.measure.speed_sweep`).
     profiles : sequence of Profile, optional
         The maneuvers to run where they were not given (default :func:`default_profiles`;
         none when the gap criteria are off).
@@ -244,8 +251,8 @@ def check_design(design: Design, criteria: Criteria | None = None, *,
         runs = []
     first = 2 + (0 if gaps is not None else len(runs))
     total = first + (0 if twin is None else 2 + len(runs))
-    mine = measure(design, equilibrium=equilibrium, gaps=gaps, profiles=runs, t_end=t_end,
-                   jobs=jobs, progress=progress,
+    mine = measure(design, equilibrium=equilibrium, gaps=gaps, sweep=sweep, profiles=runs,
+                   t_end=t_end, jobs=jobs, progress=progress,
                    label="" if twin is None else f"{design.name}: ", total=total)
     other = None
     if twin is not None:

@@ -524,22 +524,83 @@ def profile_figure(runs: Mapping[str, xr.Dataset]) -> Figure:
 
 # ---------------------------------------------------------------- all of a study
 
+#: What each run-based figure reads of a run (the rest is dropped before it is sent to a
+#: worker process): data variables, and whether it shows one direction only.
+_READS = {"maneuver": (("displacement",), True), "magnets": (("displacement",), True),
+          "gaps": (("gap",), False), "profiles": (("profile_accel", "profile_speed"), False)}
+
+
+def study_figure_names(runs: Mapping[str, xr.Dataset] | None = None) -> list[str]:
+    """The names of a study's figures, in the report's order: ``layout``, ``modes`` and, with
+    runs, ``maneuver-<direction>``, ``magnets-<direction>``, ``gaps`` and ``profiles``."""
+    names = ["layout", "modes"]
+    if runs:
+        dirs = _directions(runs)
+        names += [f"maneuver-{d}" for d in dirs] + [f"magnets-{d}" for d in dirs]
+        names += ["gaps", "profiles"]
+    return names
+
+
+def figure_runs(name: str, runs: Mapping[str, xr.Dataset] | None
+                ) -> dict[str, xr.Dataset] | None:
+    """The part of ``runs`` that figure ``name`` draws: its direction's runs and the variables
+    it plots, with their coordinates and attributes (None for the figures without runs).
+    Drawing from it gives the same figure as drawing from ``runs``."""
+    base, _, direction = name.partition("-")
+    if base not in _READS or not runs:
+        return None
+    variables, one_direction = _READS[base]
+    chosen = _select(runs, direction) if one_direction else dict(runs)
+    return {n: ds[list(variables)] for n, ds in chosen.items()}
+
+
+def study_figure(name: str, design: Design, equilibrium: Equilibrium,
+                 modal_results: Mapping[str, ModalResult],
+                 runs: Mapping[str, xr.Dataset] | None = None, dpi: int = 100) -> bytes:
+    """One figure of :func:`study_figure_names` as PNG bytes.
+
+    Parameters
+    ----------
+    name : str
+        ``layout``, ``modes``, ``maneuver-<direction>``, ``magnets-<direction>``, ``gaps`` or
+        ``profiles``.
+    design, equilibrium, modal_results
+        The design, its trim and the modes of each view.
+    runs : mapping of str to xarray.Dataset, optional
+        The runs (all of them, or :func:`figure_runs` of this figure).
+    dpi : int
+        Resolution of the PNG.
+
+    Returns
+    -------
+    bytes
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, or a run-based figure without runs.
+    """
+    base, _, direction = name.partition("-")
+    if name == "layout":
+        return png(layout_figure(design, equilibrium), dpi)
+    if name == "modes":
+        return png(mode_shape_figure(modal_results), dpi)
+    if base not in _READS:
+        raise ValueError(f"no study figure named {name!r}")
+    if not runs:
+        raise ValueError(f"figure {name!r} needs runs")
+    if base == "maneuver":
+        return png(maneuver_figure(runs, direction), dpi)
+    if base == "magnets":
+        return png(magnet_figure(runs, direction), dpi)
+    return png(gap_figure(runs) if base == "gaps" else profile_figure(runs), dpi)
+
 
 def study_figures(design: Design, equilibrium: Equilibrium,
                   modal_results: Mapping[str, ModalResult],
                   runs: Mapping[str, xr.Dataset] | None = None, dpi: int = 100
                   ) -> dict[str, bytes]:
-    """Every figure of a study as PNG bytes, keyed by name (see :func:`caption`):
-    ``layout``, ``modes`` and, with runs, ``maneuver-<direction>``, ``magnets-<direction>``,
-    ``gaps`` and ``profiles``."""
-    out = {"layout": png(layout_figure(design, equilibrium), dpi),
-           "modes": png(mode_shape_figure(modal_results), dpi)}
-    if runs:
-        dirs = _directions(runs)
-        for direction in dirs:
-            out[f"maneuver-{direction}"] = png(maneuver_figure(runs, direction), dpi)
-        for direction in dirs:
-            out[f"magnets-{direction}"] = png(magnet_figure(runs, direction), dpi)
-        out["gaps"] = png(gap_figure(runs), dpi)
-        out["profiles"] = png(profile_figure(runs), dpi)
-    return out
+    """Every figure of a study as PNG bytes, keyed by name (:func:`study_figure_names`, see
+    :func:`caption`)."""
+    return {name: study_figure(name, design, equilibrium, modal_results, runs, dpi)
+            for name in study_figure_names(runs)}

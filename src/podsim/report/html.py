@@ -106,8 +106,11 @@ def render_html(summary: StudySummary, figures: Mapping[str, bytes], *,
     sections.append(("claims", "The paper's claims 4–6", _claims(summary)))
     checks = tables.verification_tables(summary.verification)
     if checks or summary.verification_skipped:
+        sources = tables.verification_sources(summary.verification_source)
         body = "".join(_table(t) for t in checks) or (
             f"<p>Not run: {_e(summary.verification_skipped)}</p>")
+        if checks and sources:
+            body += f"<p>Where each result comes from: {_e(' '.join(sources))}</p>"
         sections.append(("verification", "Verification against MuJoCo and sympy", body))
     if summary.warnings:
         items = "".join(f"<li>{_e(w)}</li>" for w in summary.warnings)

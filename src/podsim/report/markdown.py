@@ -80,6 +80,10 @@ def render_markdown(summary: StudySummary, figures: Iterable[str] = ()) -> str:
         lines += ["## Verification against MuJoCo and sympy", ""]
         for t in checks:
             lines += [f"**{_cell(t.caption)}**", "", *_table(t), ""]
+        sources = tables.verification_sources(summary.verification_source)
+        if checks and sources:
+            lines += ["Where each result comes from: " + " ".join(_cell(x) for x in sources),
+                      ""]
         if not checks:
             lines += [f"Not run: {_cell(str(summary.verification_skipped))}", ""]
     if summary.warnings:

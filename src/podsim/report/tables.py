@@ -303,6 +303,12 @@ def nonlinear_table(runs: Sequence[RunSummary]) -> Table | None:
                  "gap)")
 
 
+def verification_sources(sources: Mapping[str, str] | None) -> list[str]:
+    """One sentence per view on where its verification came from (computed here, or read from
+    the verification cache); none when that is not known."""
+    return [f"{view}: {where}." for view, where in (sources or {}).items()]
+
+
 def verification_tables(verification: Mapping[str, Verification] | None) -> list[Table]:
     """The paper's Table 2 check per view: per mode our frequency, MuJoCo's and the symbolic
     model's, their relative errors and MACs; then the targets. Empty without a
