@@ -38,8 +38,12 @@ system-deps:
 		apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$pkgs >/dev/null; \
 	else echo "note:$$pkgs absent and cannot be installed here; the tests that need them will skip"; fi
 
+# The suite in TEST_JOBS processes (pytest-xdist), each test file whole in one process so its
+# module fixtures (a study, an OpenFOAM case) are computed once; TEST_JOBS=0 runs it in one.
+TEST_JOBS ?= 2
+
 test: lint system-deps
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n $(TEST_JOBS) --dist loadfile
 	$(BIN)/python benchmarks/run.py --quick > /dev/null
 
 bench: $(BIN)/.installed

@@ -196,7 +196,7 @@ def test_html_report_in_headless_chromium(study: Path) -> None:
 
 
 SMALL = StudySettings(profiles=("cruise", "constant"), directions=("braking",),
-                      skip=frozenset({"figures"}))
+                      skip=frozenset({"figures"}), jobs=1)
 
 
 def _same(a: Any, b: Any, path: str = "") -> list[str]:
@@ -215,19 +215,36 @@ def _same(a: Any, b: Any, path: str = "") -> list[str]:
     return [] if a == b else [f"{path}: {a!r} != {b!r}"]
 
 
-def test_worker_processes_give_the_same_results(tmp_path: Path) -> None:
-    """The nonlinear reruns and the verification in 2 worker processes (each rebuilds the
-    equilibrium from the explicit design) give the same summary as one process.
+def test_worker_processes_and_the_cache_give_the_same_results(tmp_path: Path) -> None:
+    """The nonlinear reruns, the damping sweep and the verification in a worker process (it
+    rebuilds the equilibrium from the explicit design) give the same summary as one process;
+    a third run reads the verification from the cache the second stored, says so, and gives
+    the second's summary exactly.
 
     Numbers agree to 1e-12, not always to the bit: run after other tests in one process, the
     verification's eigen-solutions have differed in their last bits from a fresh worker's
     (LAPACK's SIMD paths depend on memory alignment). The linear runs, computed in this process
     both times, give a byte-identical results file."""
-    one = run_study("industrial-pod", tmp_path / "one", SMALL)
-    two = run_study("industrial-pod", tmp_path / "two",
-                    dataclasses.replace(SMALL, jobs=2))
-    # Only the setting itself differs.
-    assert _same(dataclasses.replace(two, settings=SMALL).to_dict(), one.to_dict()) == []
+    folder = tmp_path / "cache"
+    one = run_study("industrial-pod", tmp_path / "one", SMALL, cache=False)
+    two = run_study("industrial-pod", tmp_path / "two", dataclasses.replace(SMALL, jobs=2),
+                    cache=folder)
+    three = run_study("industrial-pod", tmp_path / "three", dataclasses.replace(SMALL, jobs=2),
+                      cache=folder)
+    # Only the setting itself and where the verification came from differ.
+    if one.verification is not None:  # None: MuJoCo or sympy missing, nothing to cache
+        assert one.verification_source == {v: "computed (no cache)" for v in ("3dof", "7dof")}
+        assert two.verification_source is not None and three.verification_source is not None
+        assert all(s.startswith("computed and stored")
+                   for s in two.verification_source.values())
+        assert all(s.startswith("read from the verification cache")
+                   for s in three.verification_source.values())
+        assert "read from the verification cache" in (tmp_path / "three" / "report.md"
+                                                       ).read_text()
+    assert _same(dataclasses.replace(two, settings=SMALL, verification_source=None).to_dict(),
+                 dataclasses.replace(one, verification_source=None).to_dict()) == []
+    assert (dataclasses.replace(three, verification_source=None).to_dict()
+            == dataclasses.replace(two, verification_source=None).to_dict())
     for name in ("report.md", "results.nc"):
         assert (tmp_path / "one" / name).read_bytes() != b""
     assert ((tmp_path / "one" / "results.nc").read_bytes()
