@@ -16,8 +16,14 @@ from podsim.verify.cache import ENV
 
 @pytest.fixture(scope="session", autouse=True)
 def verification_cache(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
-    """The session's verification cache folder (``PODSIM_CACHE_DIR``)."""
-    folder = str(tmp_path_factory.mktemp("cache"))
+    """The session's verification cache folder (``PODSIM_CACHE_DIR``); under pytest-xdist one
+    folder for all the workers of the run (the cache is safe for concurrent writers)."""
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        shared = tmp_path_factory.getbasetemp().parent / "verification-cache"
+        shared.mkdir(exist_ok=True)
+        folder = str(shared)
+    else:
+        folder = str(tmp_path_factory.mktemp("cache"))
     before = os.environ.get(ENV)
     os.environ[ENV] = folder
     yield folder
