@@ -298,7 +298,10 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
                                    direction == "braking", settings.jerk)
                 for direction in settings.directions for kind in settings.profiles]
     cabin = cabin_points(explicit)
-    with _Parts(explicit, equilibrium, settings.jobs) as parts:
+    # Workers pay off for the parts that take seconds each; without them (the damping sweep
+    # and figures only) a worker's start-up costs more than it saves.
+    heavy = not {"nonlinear", "verification"} <= settings.skip
+    with _Parts(explicit, equilibrium, settings.jobs if heavy else 1) as parts:
         # The parts that need only the design start first, the longest first, so the
         # workers are busy while this process runs the linear maneuvers.
         views = [] if "verification" in settings.skip else [

@@ -219,7 +219,7 @@ def test_worker_processes_and_the_cache_give_the_same_results(tmp_path: Path) ->
     """The nonlinear reruns, the damping sweep and the verification in a worker process (it
     rebuilds the equilibrium from the explicit design) give the same summary as one process;
     a third run reads the verification from the cache the second stored, says so, and gives
-    the second's summary exactly.
+    the second's verification exactly.
 
     Numbers agree to 1e-12, not always to the bit: run after other tests in one process, the
     verification's eigen-solutions have differed in their last bits from a fresh worker's
@@ -229,8 +229,9 @@ def test_worker_processes_and_the_cache_give_the_same_results(tmp_path: Path) ->
     one = run_study("industrial-pod", tmp_path / "one", SMALL, cache=False)
     two = run_study("industrial-pod", tmp_path / "two", dataclasses.replace(SMALL, jobs=2),
                     cache=folder)
-    three = run_study("industrial-pod", tmp_path / "three", dataclasses.replace(SMALL, jobs=2),
-                      cache=folder)
+    # The third needs only the verification: one linear run, no nonlinear reruns.
+    three = run_study("industrial-pod", tmp_path / "three", dataclasses.replace(
+        SMALL, profiles=("constant",), skip=frozenset({"figures", "nonlinear"})), cache=folder)
     # Only the setting itself and where the verification came from differ.
     if one.verification is not None:  # None: MuJoCo or sympy missing, nothing to cache
         assert one.verification_source == {v: "computed (no cache)" for v in ("3dof", "7dof")}
@@ -243,8 +244,9 @@ def test_worker_processes_and_the_cache_give_the_same_results(tmp_path: Path) ->
                                                        ).read_text()
     assert _same(dataclasses.replace(two, settings=SMALL, verification_source=None).to_dict(),
                  dataclasses.replace(one, verification_source=None).to_dict()) == []
-    assert (dataclasses.replace(three, verification_source=None).to_dict()
-            == dataclasses.replace(two, verification_source=None).to_dict())
+    assert three.verification is not None or one.verification is None
+    assert ({v: r.to_dict() for v, r in (three.verification or {}).items()}
+            == {v: r.to_dict() for v, r in (two.verification or {}).items()})
     for name in ("report.md", "results.nc"):
         assert (tmp_path / "one" / name).read_bytes() != b""
     assert ((tmp_path / "one" / "results.nc").read_bytes()

@@ -120,7 +120,7 @@ def test_concurrent_writers_leave_one_whole_entry(tmp_path: Path, eq: Equilibriu
         try:
             for _ in range(20):
                 cache._write(path, key, _verification("3dof"))
-        except BaseException as exc:  # noqa: BLE001 - reported by the assertion below
+        except BaseException as exc:  # reported by the assertion below
             errors.append(exc)
 
     threads = [threading.Thread(target=write) for _ in range(4)]
