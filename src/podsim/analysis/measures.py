@@ -167,21 +167,12 @@ def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR,
     dyn_abs = np.where(defined, np.abs(np.nan_to_num(dyn)), 0.0)
     dyn_peak = dyn_abs.max(axis=0)
     undefined = ~defined.all(axis=0)
-    largest = {u: max(dyn_peak[i] for i in range(len(units)) if units[i] == u) for u in units}
+    times, cuts = settling_times(t, dyn_abs, units, fraction, floor, bool(np.isfinite(stopped)))
     settling: dict[str, float | None] = {}
     cut_off: dict[str, bool] = {}
     for i, name in enumerate(dofs):
-        cut_off[name] = False
-        if undefined[i]:
-            settling[name] = None
-            continue
-        if dyn_peak[i] <= floor * largest[units[i]] or dyn_peak[i] == 0.0:
-            settling[name] = 0.0
-            continue
-        outside = np.flatnonzero(np.abs(dyn[:, i]) > fraction * dyn_peak[i])
-        last = int(outside[-1])
-        cut_off[name] = bool(last == t.size - 1 or np.isfinite(stopped))
-        settling[name] = None if cut_off[name] else float(t[last])
+        cut_off[name] = False if undefined[i] else bool(cuts[i])
+        settling[name] = None if undefined[i] or np.isnan(times[i]) else float(times[i])
     gap = ds["gap"].values[ran]
     kinds = [ElementKind(str(k)) for k in ds["gap_kind"].values]
     names = [str(n) for n in ds["gap_element"].values]
@@ -212,6 +203,45 @@ def measures(ds: Any, fraction: float = FRACTION, floor: float = FLOOR,
         near_contact_fraction=float(near_contact), near_contact=near,
         clearance="touchdown" if touchdown else "near contact" if near else "clear",
         passengers=passenger_measures(ds), stable=stable, growing_modes=growing)
+
+
+def settling_times(t: np.ndarray, dyn_abs: np.ndarray, units: list[str],
+                   fraction: float = FRACTION, floor: float = FLOOR,
+                   stopped: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Settling time and cut-off of every DOF (the rules of the module docstring), for one run
+    or many at once.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Times (K) [s].
+    dyn_abs : numpy.ndarray
+        |q_dyn| of each DOF, (..., K, n), without NaN.
+    units : list of str
+        The unit of each DOF (a DOF is still against the largest dynamic peak of its unit).
+    fraction, floor : float
+        As :func:`measures` takes them.
+    stopped : bool
+        The run ended early (a touchdown): a DOF outside its band at the end is cut off.
+
+    Returns
+    -------
+    settling : numpy.ndarray
+        (..., n) [s]: the time of the last sample outside the band, 0 for a still DOF, NaN
+        where cut off.
+    cut_off : numpy.ndarray
+        (..., n) bool.
+    """
+    peak = dyn_abs.max(axis=-2)
+    largest = np.empty_like(peak)
+    for u in set(units):
+        cols = [i for i, v in enumerate(units) if v == u]
+        largest[..., cols] = peak[..., cols].max(axis=-1, keepdims=True)
+    still = (peak <= floor * largest) | (peak == 0.0)
+    outside = dyn_abs > fraction * peak[..., None, :]
+    last = t.size - 1 - np.argmax(outside[..., ::-1, :], axis=-2)
+    cut = ~still & ((last == t.size - 1) | stopped)
+    return np.where(still, 0.0, np.where(cut, np.nan, t[last])), cut
 
 
 def marked(ds: Any) -> tuple[bool | None, list[str]]:

@@ -33,6 +33,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 
+from podsim.analysis.lti import Propagator, sample
 from podsim.analysis.maneuvers import Profile
 from podsim.core.errors import ArgumentError, Problem, SolverError
 from podsim.models.linear import LinearModel, Outputs
@@ -93,7 +94,14 @@ class Solver(Protocol):
 
 @dataclass(frozen=True)
 class ExactSolver:
-    """Matrix exponential with first-order hold: exact for piecewise-linear a(t)."""
+    """Matrix exponential with first-order hold: exact for piecewise-linear a(t).
+
+    The recursion runs decoupled and in closed sums, with no Python per time step
+    (:class:`podsim.analysis.lti.Propagator`: modal first-order recursions, coupled blocks for
+    the rigid modes' Jordan blocks, the exact pieces of a step with a knot inside). ``times``
+    is cut where its step changes (by more than 1e-9 of it), each stretch run on its own
+    uniform grid.
+    """
 
     name: str = "exact"
 
@@ -102,35 +110,30 @@ class ExactSolver:
 
     def solve(self, system: StateSpace, profile: Profile, times: np.ndarray,
               x0: np.ndarray) -> tuple[np.ndarray, dict[str, Any]]:
-        knots = profile.breakpoints()
-        knots = knots[(knots > times[0]) & (knots < times[-1])]
-        grid = np.union1d(times, knots)
-        keep = np.searchsorted(grid, times)
-        a_start = profile.accel(grid[:-1], side="right")
-        a_end = profile.accel(grid[1:], side="left")
-        h = np.diff(grid)
-        cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-        out = np.empty((grid.size, x0.size))
-        out[0] = x = x0
-        for i in range(h.size):
-            key = round(float(h[i]), 15)
-            if key not in cache:
-                cache[key] = _hold_matrices(system, float(h[i]))
-            phi, g0, g1 = cache[key]
-            slope = (a_end[i] - a_start[i]) / h[i]
-            x = phi @ x + g0 * a_start[i] + g1 * slope
-            out[i + 1] = x
-        return out[keep], {}
+        out = np.zeros((times.size, x0.size))
+        out[0] = x0
+        prop = Propagator.of(system.A, system.B, x0)
+        if prop.states.size == 0:
+            return out, {}
+        x = x0
+        for i0, i1 in _uniform_stretches(times):
+            grid = times[i0:i1 + 1]
+            h = float(grid[-1] - grid[0]) / (i1 - i0)
+            zs = prop.run(h, sample([profile], grid), x)
+            out[i0:i1 + 1] = prop.states_of(zs)[0]
+            x = out[i1]
+        return out, {}
 
 
-def _hold_matrices(system: StateSpace, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    n2 = system.A.shape[0]
-    z = np.zeros((n2 + 2, n2 + 2))
-    z[:n2, :n2] = system.A
-    z[:n2, n2] = system.B
-    z[n2, n2 + 1] = 1.0
-    e = sla.expm(z * h)
-    return e[:n2, :n2], e[:n2, n2], e[:n2, n2 + 1]
+def _uniform_stretches(times: np.ndarray) -> list[tuple[int, int]]:
+    """(first, last) indices of the stretches of ``times`` with one step (to 1e-9 of it)."""
+    h = np.diff(times)
+    cuts = [0]
+    while cuts[-1] < h.size:
+        i = cuts[-1]
+        off = np.flatnonzero(np.abs(h[i:] - h[i]) > 1e-9 * abs(h[i]))
+        cuts.append(i + int(off[0]) if off.size else h.size)
+    return list(itertools.pairwise(cuts))
 
 
 @dataclass(frozen=True)
@@ -413,11 +416,31 @@ def _nonlinear_quasi_static(model: NonlinearModel, profile: Profile,
     return out
 
 
-def _modal_split(model: LinearModel, q: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, ...]:
+def modal_parts(model: LinearModel) -> tuple[np.ndarray, np.ndarray]:
+    """The quasi-static deflection per unit input and the rigid-mode projector of ``model``.
+
+    Parameters
+    ----------
+    model : LinearModel
+
+    Returns
+    -------
+    flex : numpy.ndarray
+        (n): sum over elastic modes of phi_i phi_i^T b / omega_i^2 (phi mass-normalised), so
+        that quasi_static(t) = flex a(t).
+    projector : numpy.ndarray
+        (n x n): M R R^T (R: the rigid mode shapes), so that the rigid-mode part of q is
+        q @ projector (for each row q of a trace).
+    """
     w2, phi = sla.eigh(model.K, model.M)
     r = model.rigid_modes
     elastic, rigid = phi[:, r:], phi[:, :r]
     flex = elastic @ ((elastic.T @ model.b) / w2[r:])
+    return flex, model.M @ rigid @ rigid.T
+
+
+def _modal_split(model: LinearModel, q: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, ...]:
+    flex, projector = modal_parts(model)
     quasi = np.outer(a, flex)
-    rigid_part = q @ (model.M @ rigid @ rigid.T)  # (phi phi^T M q)^T for each row of q
+    rigid_part = q @ projector  # (phi phi^T M q)^T for each row of q
     return quasi, rigid_part

@@ -1,0 +1,390 @@
+"""Many maneuvers on one or more designs at once: per-run measures in bounded memory.
+
+Every run (one design's linear model under one profile, from rest at equilibrium) is the exact
+first-order-hold response of :func:`podsim.analysis.timeresponse.simulate`, computed by the
+decoupled recursion of :mod:`podsim.analysis.lti` for a chunk of runs at once (the runs are
+one more axis of the same array operations). Each chunk's outputs (displacements,
+accelerations, gaps, element forces, the dynamic part) are formed only where a measure asks
+for them, reduced over time at once, and dropped; so memory is bounded by the chunk
+(:data:`CHUNK_BYTES`), not by the number of runs, unless full traces are asked for.
+
+The measures follow :mod:`podsim.analysis.measures`: ``peak`` (max |q| and when), the
+``acceleration`` peak (max |q''|), the ``gap`` minima (the smallest gap and its element and
+time; the smallest cushion and magnet gaps; the smallest share of the trim gap; touchdown),
+the ``force`` peak (max |element force change|) and ``settling`` (the dynamic peak and the
+settling time with its cut-off, :func:`podsim.analysis.measures.settling_times`).
+
+Stability first: every design's operating point is checked
+(:func:`podsim.analysis.stability.require`) before anything runs, and an unstable one is
+refused unless ``allow_unstable``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from podsim.analysis import stability
+from podsim.analysis.lti import Propagator, sample
+from podsim.analysis.maneuvers import Profile
+from podsim.analysis.measures import FLOOR, FRACTION, settling_times
+from podsim.analysis.timeresponse import StateSpace, default_dt, modal_parts
+from podsim.core.errors import ArgumentError, Problem
+from podsim.core.kinds import ElementKind
+from podsim.core.progress import Progress, ProgressCallback, report
+from podsim.models.linear import LinearModel
+
+#: The measures a batch can reduce (see the module docstring).
+MEASURES = ("peak", "acceleration", "gap", "force", "settling")
+#: Working memory per chunk of runs [bytes] (the recursion's arrays and the outputs).
+CHUNK_BYTES = 96 * 2**20
+#: The most steps a run may have (as :func:`podsim.analysis.timeresponse.simulate`).
+MAX_STEPS = 2_000_000
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """The measures of every run (``dataset``, an ``xarray.Dataset`` with a ``run``
+    dimension and the design and profile of each run as coordinates) and the stability of
+    each design (``stability``, in the order of the designs)."""
+
+    dataset: Any
+    stability: list[stability.Stability]
+
+    @property
+    def runs(self) -> int:
+        return int(self.dataset.sizes["run"])
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """What one design's runs need: the propagator, the output maps and their rows."""
+
+    model: LinearModel
+    propagator: Propagator
+    maps: list[np.ndarray]
+    feed: np.ndarray
+    rows: dict[str, slice]
+    gap0: np.ndarray
+
+
+def _plan(model: LinearModel, wanted: Sequence[str], traces: bool) -> _Plan:
+    """Output rows y = C x + d a(t) for the measures wanted (and the traces)."""
+    out = model.outputs()
+    n, big = model.size, model.state_size
+    eye = np.eye(n, big)
+    parts: list[tuple[str, np.ndarray, np.ndarray]] = []
+    if "peak" in wanted or traces:
+        parts.append(("displacement", eye, np.zeros(n)))
+    if "acceleration" in wanted or traces:
+        parts.append(("acceleration", out.accel_map, out.accel_input))
+    if "gap" in wanted or traces:
+        parts.append(("gap", out.gap_map, np.zeros(out.gap_map.shape[0])))
+    if "force" in wanted or traces:
+        parts.append(("force", out.force_map, np.zeros(out.force_map.shape[0])))
+    if "settling" in wanted or traces:
+        flex, projector = modal_parts(model)
+        # dynamic = q - flex a - q @ projector = q @ (I - projector) - flex a
+        parts.append(("dynamic", (np.eye(n) - projector).T @ eye, -flex))
+    rows: dict[str, slice] = {}
+    start = 0
+    for name, c, _ in parts:
+        rows[name] = slice(start, start + c.shape[0])
+        start += c.shape[0]
+    c_all = np.vstack([c for _, c, _ in parts])
+    feed = np.concatenate([d for _, _, d in parts])
+    ss = StateSpace.from_model(model)
+    prop = Propagator.of(ss.A, ss.B)
+    return _Plan(model, prop, prop.output_maps(c_all), feed, rows, out.gap0)
+
+
+def _chunk_size(plan: _Plan, steps: int) -> int:
+    per_step = 8 * (4 * sum(b.size * (2 if np.iscomplexobj(b.lam) or b.T is not None else 1)
+                            for b in plan.propagator.blocks) + 2 * len(plan.feed))
+    return max(1, int(CHUNK_BYTES // max(per_step * (steps + 1), 1)))
+
+
+def _evaluate(plan: _Plan, profiles: list[Profile], times: np.ndarray, wanted: Sequence[str],
+              traces: bool) -> dict[str, np.ndarray]:
+    """The measures (and traces) of the runs of ``profiles`` on one design, one grid."""
+    h = float(times[-1] - times[0]) / (times.size - 1)
+    prop = plan.propagator
+    a_in = np.stack([p.accel(times, side="right") for p in profiles])  # (R, K + 1)
+    if prop.states.size:
+        y = prop.outputs(prop.run(h, sample(profiles, times)), plan.maps)
+    else:
+        y = np.zeros((len(plan.feed), len(profiles), times.size))
+    y += plan.feed[:, None, None] * a_in[None]
+    found: dict[str, np.ndarray] = {}
+    rows = plan.rows
+    if "peak" in wanted:
+        q = np.abs(y[rows["displacement"]])
+        found["peak"] = q.max(axis=2).T
+        found["peak_time"] = times[np.argmax(q, axis=2)].T
+    if "acceleration" in wanted:
+        found["peak_acceleration"] = np.abs(y[rows["acceleration"]]).max(axis=2).T
+    if "gap" in wanted:
+        _gaps(plan, y[rows["gap"]] + plan.gap0[:, None, None], times, found)
+    if "force" in wanted:
+        found["peak_force"] = np.abs(y[rows["force"]]).max(axis=2).T
+    if "settling" in wanted:
+        dyn = np.abs(np.moveaxis(y[rows["dynamic"]], 0, -1))  # (R, K + 1, n)
+        found["dynamic_peak"] = dyn.max(axis=1)
+        found["settling_time"], found["settling_cut_off"] = settling_times(
+            times, dyn, plan.model.units, FRACTION, FLOOR)
+    if traces:
+        for name in ("displacement", "acceleration", "gap", "force", "dynamic"):
+            found[f"trace_{name}"] = np.moveaxis(y[rows[name]], 0, -1).copy()
+        found["trace_gap"] += plan.gap0
+    return found
+
+
+def _gaps(plan: _Plan, gap: np.ndarray, times: np.ndarray, found: dict[str, np.ndarray]) -> None:
+    """The gap measures of :func:`podsim.analysis.measures.measures` for a linear run: the
+    smallest gap (its element and time), per kind, and as a share of the trim gap."""
+    runs = gap.shape[1]
+    if gap.shape[0] == 0:
+        for key in ("min_gap", "min_gap_time", "min_cushion_gap", "min_magnet_gap",
+                    "min_gap_ratio"):
+            found[key] = np.full(runs, np.nan)
+        found["min_gap_element"] = np.full(runs, -1)
+        found["min_gap_ratio_element"] = np.full(runs, -1)
+        found["touchdown"] = np.zeros(runs, dtype=bool)
+        return
+    at = np.argmin(gap, axis=2)  # (G, R)
+    low = np.take_along_axis(gap, at[:, :, None], axis=2)[:, :, 0]  # (G, R)
+    which = np.argmin(low, axis=0)
+    found["min_gap"] = low[which, np.arange(runs)]
+    found["min_gap_element"] = which
+    found["min_gap_time"] = times[at[which, np.arange(runs)]]
+    gaps = plan.model.gap_elements()
+    kinds = [ElementKind(plan.model.elements[i].kind) for i in gaps]
+    mins = []
+    for cols in ([i for i, k in enumerate(kinds) if k is ElementKind.CUSHION],
+                 [i for i, k in enumerate(kinds) if k.is_magnet]):
+        mins.append(low[cols].min(axis=0) if cols else np.full(runs, np.nan))
+    found["min_cushion_gap"], found["min_magnet_gap"] = mins
+    found["touchdown"] = np.nan_to_num(np.fmin(mins[0], mins[1]), nan=np.inf) <= 0.0
+    share = low / gap[:, :, 0]  # the trim gap: the first sample, at rest at equilibrium
+    ratio_at = np.argmin(share, axis=0)
+    found["min_gap_ratio"] = share[ratio_at, np.arange(runs)]
+    found["min_gap_ratio_element"] = ratio_at
+
+
+def _check_args(models: Any, profiles: Any, t_end: Any, dt: Any, measures: Any, traces: Any,
+                jobs: Any, progress: Any) -> tuple[list[LinearModel], list[Profile], list[str]]:
+    from podsim.models.nonlinear import NonlinearModel
+
+    models = [models] if isinstance(models, LinearModel | NonlinearModel) else list(models) \
+        if isinstance(models, Sequence) else models
+    if not isinstance(models, list) or not models:
+        raise ArgumentError(Problem("models", type(models).__name__,
+                                    "must be a LinearModel or a non-empty list of them"))
+    for i, m in enumerate(models):
+        if isinstance(m, NonlinearModel):
+            raise ArgumentError(Problem(f"models[{i}]", m.view, "is a nonlinear model: a batch "
+                                        "runs linear models (run a nonlinear model with "
+                                        "simulate)"))
+        if not isinstance(m, LinearModel):
+            raise ArgumentError(Problem(f"models[{i}]", type(m).__name__,
+                                        "must be a LinearModel"))
+        if m.labels != models[0].labels:
+            raise ArgumentError(Problem(f"models[{i}]", m.labels, "must have the DOFs of "
+                                        f"models[0] ({', '.join(models[0].labels)}): the "
+                                        "designs of a batch share one DOF layout"))
+    profiles = [profiles] if isinstance(profiles, Profile) else list(profiles) \
+        if isinstance(profiles, Sequence) else profiles
+    if not isinstance(profiles, list) or not profiles:
+        raise ArgumentError(Problem("profiles", type(profiles).__name__,
+                                    "must be a Profile or a non-empty list of them"))
+    for i, p in enumerate(profiles):
+        if not isinstance(p, Profile):
+            raise ArgumentError(Problem(f"profiles[{i}]", type(p).__name__,
+                                        "must be a podsim.maneuvers Profile"))
+    for name, value in (("t_end", t_end), ("dt", dt)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int | float)
+                                  or not (math.isfinite(value) and value > 0.0)):
+            raise ArgumentError(Problem(name, value, "must be a finite time > 0 s"))
+    wanted = [measures] if isinstance(measures, str) else list(measures) \
+        if isinstance(measures, Sequence) else measures
+    if not isinstance(wanted, list) or any(m not in MEASURES for m in wanted):
+        raise ArgumentError(Problem("measures", measures,
+                                    f"must be a list of {', '.join(MEASURES)}"))
+    if not isinstance(traces, bool):
+        raise ArgumentError(Problem("traces", traces, "must be True or False"))
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ArgumentError(Problem("jobs", jobs, "must be a whole number >= 1"))
+    if progress is not None and not callable(progress):
+        raise ArgumentError(Problem("progress", type(progress).__name__,
+                                    "must be a callable taking a Progress, or None"))
+    return models, profiles, wanted
+
+
+def _grid(model: LinearModel, profile: Profile, t_end: float | None,
+          dt: float | None) -> tuple[int, float]:
+    """(steps, dt) of a run as :func:`podsim.analysis.timeresponse.simulate` sets them."""
+    end = 1.5 * profile.duration if t_end is None else float(t_end)
+    step = default_dt(model) if dt is None else float(dt)
+    if step > end:
+        raise ArgumentError(Problem("dt", step, f"must be a time in (0, t_end = {end:g} s]"))
+    steps = round(end / step)
+    if steps > MAX_STEPS:
+        raise ArgumentError(Problem("dt", step, f"gives {steps} steps to {end:g} s; use at "
+                                    f"most {MAX_STEPS:,}"))
+    return steps, step
+
+
+def simulate_batch(models: LinearModel | Sequence[LinearModel],
+                   profiles: Profile | Sequence[Profile], t_end: float | None = None,
+                   dt: float | None = None, *, measures: Sequence[str] = MEASURES,
+                   traces: bool = False, jobs: int = 1,
+                   progress: ProgressCallback | None = None,
+                   allow_unstable: bool = False) -> BatchResult:
+    """Every design under every profile: the runs' measures, computed in chunks of runs.
+
+    Run ``i`` is design ``i // len(profiles)`` under profile ``i % len(profiles)``, each as
+    :func:`podsim.analysis.timeresponse.simulate` runs it (exact solver, from rest).
+
+    Parameters
+    ----------
+    models : LinearModel or sequence of LinearModel
+        The designs, all with the same DOF labels.
+    profiles : Profile or sequence of Profile
+        The maneuvers.
+    t_end : float, optional
+        Simulated time [s]; default 1.5 T of each profile.
+    dt : float, optional
+        Output step [s]; default :func:`~podsim.analysis.timeresponse.default_dt` of each
+        design.
+    measures : sequence of str
+        Which of :data:`MEASURES` to reduce (default all).
+    traces : bool
+        Also return every run's outputs against time (``trace_*`` variables, dimensions
+        ``run, time, ...``): memory grows with runs x steps; needs one time grid for all runs.
+    jobs : int
+        Threads working on chunks at once (>= 1); the results do not depend on it.
+    progress : callable, optional
+        Called with a :class:`~podsim.core.progress.Progress` after each chunk.
+    allow_unstable : bool
+        Run unstable operating points anyway (their runs are marked ``stable`` = False).
+
+    Returns
+    -------
+    BatchResult
+        ``dataset``: per run the measures (``peak``, ``peak_time``, ``peak_acceleration``
+        per DOF; ``min_gap``, ``min_gap_element``, ``min_gap_time``, ``min_cushion_gap``,
+        ``min_magnet_gap``, ``min_gap_ratio``, ``min_gap_ratio_element``, ``touchdown``;
+        ``peak_force`` per element; ``dynamic_peak``, ``settling_time`` (NaN: not settled)
+        and ``settling_cut_off`` per DOF), with the design, profile and grid of each run as
+        coordinates; ``stability`` per design.
+
+    Raises
+    ------
+    ArgumentError
+        For a bad argument, naming it, its value and the rule.
+    UnstableError
+        For an unstable design without ``allow_unstable``, naming its growing modes.
+    """
+    model_list, profile_list, wanted = _check_args(models, profiles, t_end, dt, measures,
+                                                   traces, jobs, progress)
+    checked = [stability.require(m, allow_unstable) for m in model_list]
+    runs = [(d, p) for d in range(len(model_list)) for p in range(len(profile_list))]
+    grids = [_grid(model_list[d], profile_list[p], t_end, dt) for d, p in runs]
+    if traces and len(set(grids)) > 1:
+        raise ArgumentError(Problem("traces", traces, "needs one time grid for every run "
+                                    "(give t_end and dt, and designs with one default dt)"))
+    plans = [_plan(m, wanted, traces) for m in model_list]
+    tasks: list[tuple[int, list[int], tuple[int, float]]] = []
+    groups: dict[tuple[int, tuple[int, float]], list[int]] = {}
+    for i, (d, _) in enumerate(runs):
+        groups.setdefault((d, grids[i]), []).append(i)
+    for (d, grid), members in groups.items():
+        size = _chunk_size(plans[d], grid[0])
+        tasks += [(d, members[j:j + size], grid) for j in range(0, len(members), size)]
+
+    def work(task: tuple[int, list[int], tuple[int, float]]) -> dict[str, np.ndarray]:
+        d, members, (steps, step) = task
+        times = np.linspace(0.0, steps * step, steps + 1)
+        return _evaluate(plans[d], [profile_list[runs[i][1]] for i in members], times,
+                         wanted, traces)
+
+    results: list[dict[str, np.ndarray]] = []
+    done = _progress(progress, len(tasks))
+    if jobs == 1 or len(tasks) == 1:
+        for task in tasks:
+            results.append(work(task))
+            done()
+    else:
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            for found in pool.map(work, tasks):
+                results.append(found)
+                done()
+    order = np.concatenate([np.array(t[1]) for t in tasks])
+    return BatchResult(_dataset(model_list, profile_list, runs, grids, order, results,
+                                checked, traces), checked)
+
+
+def _progress(callback: ProgressCallback | None, total: int) -> Callable[[], None]:
+    count = [0]
+
+    def done() -> None:
+        count[0] += 1
+        report(callback, Progress("batch", count[0], total, "chunk of runs"))
+
+    return done
+
+
+def _dataset(models: list[LinearModel], profiles: list[Profile], runs: list[tuple[int, int]],
+             grids: list[tuple[int, float]], order: np.ndarray,
+             results: list[dict[str, np.ndarray]], checked: list[stability.Stability],
+             traces: bool) -> Any:
+    import xarray as xr
+
+    first = models[0]
+    keys = results[0].keys() if results else []
+    merged = {k: np.empty_like(np.concatenate([r[k] for r in results]))
+              for k in keys}
+    for k in keys:
+        merged[k][order] = np.concatenate([r[k] for r in results])
+    gap_names = [first.elements[i].name for i in first.gap_elements()]
+    dims = {"peak": ("run", "dof"), "peak_time": ("run", "dof"),
+            "peak_acceleration": ("run", "dof"), "peak_force": ("run", "element"),
+            "dynamic_peak": ("run", "dof"), "settling_time": ("run", "dof"),
+            "settling_cut_off": ("run", "dof"),
+            "trace_displacement": ("run", "time", "dof"),
+            "trace_acceleration": ("run", "time", "dof"),
+            "trace_gap": ("run", "time", "gap_element"),
+            "trace_force": ("run", "time", "element"), "trace_dynamic": ("run", "time", "dof")}
+    data = {}
+    for k, v in merged.items():
+        if k in ("min_gap_element", "min_gap_ratio_element"):
+            data[k] = ("run", np.array([gap_names[i] if i >= 0 else "" for i in v]))
+        else:
+            data[k] = (dims.get(k, ("run",)), v)
+    d_of = np.array([d for d, _ in runs])
+    p_of = np.array([p for _, p in runs])
+    coords: dict[str, Any] = {
+        "design_index": ("run", d_of),
+        "design": ("run", [str(models[d].operating_point.get("design", "")) for d in d_of]),
+        "profile_index": ("run", p_of),
+        "profile": ("run", [profiles[p].name for p in p_of]),
+        "mean_accel": ("run", [profiles[p].mean for p in p_of], {"units": "m/s^2"}),
+        "duration": ("run", [profiles[p].duration for p in p_of], {"units": "s"}),
+        "t_end": ("run", [g[0] * g[1] for g in grids], {"units": "s"}),
+        "dt": ("run", [g[1] for g in grids], {"units": "s"}),
+        "stable": ("run", [checked[d].stable for d in d_of]),
+        "dof": ("dof", first.labels),
+        "dof_unit": ("dof", first.units),
+        "element": ("element", [el.name for el in first.elements]),
+        "gap_element": ("gap_element", gap_names),
+    }
+    if traces:
+        steps, step = grids[0]
+        coords["time"] = ("time", np.linspace(0.0, steps * step, steps + 1), {"units": "s"})
+    return xr.Dataset(data, coords=coords, attrs={"model": first.view, "solver": "exact",
+                                                  "settling_fraction": FRACTION})
