@@ -10,7 +10,8 @@ accepts what a user naturally has: a preset name, a TOML file, an intent or an e
 - models: :func:`linear_model` (``"3dof"``, ``"4dof"``, ``"7dof"``), :func:`nonlinear_model`,
   :func:`modes`;
 - maneuvers: the :mod:`podsim.maneuvers` module (``constant``, ``linear``, ``scurve``,
-  ``table``, ...), :func:`simulate` (a labelled ``xarray.Dataset``), :func:`measures`;
+  ``table``, ...), :func:`simulate` (a labelled ``xarray.Dataset``), :func:`measures`,
+  :func:`simulate_batch` (many maneuvers and designs at once, per-run measures);
 - checks and the main job: :func:`run_verification` (MuJoCo and sympy), :func:`check` (is
   the pod fit to run?), :func:`run_study`.
 
@@ -43,6 +44,7 @@ _API: dict[str, tuple[str, str | None]] = {
     "modes": ("podsim.api", "modes"),
     "speed_envelope": ("podsim.api", "speed_envelope"),
     "simulate": ("podsim.api", "simulate"),
+    "simulate_batch": ("podsim.api", "simulate_batch"),
     "measures": ("podsim.analysis.measures", "measures"),
     "run_verification": ("podsim.api", "run_verification"),
     "run_study": ("podsim.study", "run_study"),

@@ -14,7 +14,7 @@ on).
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from podsim.assembly.feasibility import design_problems, intent_problems
@@ -29,6 +29,7 @@ from podsim.sizing import size as _size
 if TYPE_CHECKING:
     import xarray
 
+    from podsim.analysis.batch import BatchResult
     from podsim.analysis.envelope import SpeedEnvelope
     from podsim.analysis.maneuvers import Profile
     from podsim.analysis.modal import ModalResult
@@ -475,6 +476,68 @@ def simulate(source: Any, profile: Profile, *, view: str = "7dof", nonlinear: bo
         passengers = cabin_points(source.design)
     return simulate_checked(model, profile, t_end=t_end, dt=dt, solver=solver,
                             allow_unstable=allow_unstable, points=passengers)
+
+
+def simulate_batch(sources: Any, profiles: Any, *, view: str = "7dof",
+                   cushions: str = "dynamic", t_end: float | None = None,
+                   dt: float | None = None, measures: Sequence[str] | None = None,
+                   traces: bool = False, jobs: int = 1, progress: ProgressCallback | None = None,
+                   allow_unstable: bool = False) -> BatchResult:
+    """Many maneuvers on one or more designs in one call: every run's measures, in bounded
+    memory (:mod:`podsim.analysis.batch`).
+
+    Parameters
+    ----------
+    sources : a LinearModel, Equilibrium, Design, Intent, str or path, or a list of them
+        The designs (each built as ``view`` when not a model); all with the same DOFs.
+    profiles : Profile or list of Profile
+        The maneuvers; every design runs every profile (design-major order).
+    view : {"3dof", "4dof", "7dof"}
+        The view to build when a source is not a model.
+    cushions : {"dynamic", "quasi-static"}
+        How the cushions enter the models built (see :func:`linear_model`).
+    t_end, dt : float, optional
+        As :func:`simulate` takes them.
+    measures : list of str, optional
+        Which of ``podsim.analysis.batch.MEASURES`` to reduce; default all.
+    traces : bool
+        Also keep every run's outputs against time (memory grows with runs x steps).
+    jobs : int
+        Threads working on chunks of runs at once (>= 1); the results do not depend on it.
+    progress : callable, optional
+        Called with a :class:`~podsim.core.progress.Progress` after each chunk.
+    allow_unstable : bool
+        As :func:`simulate` takes it.
+
+    Returns
+    -------
+    BatchResult
+        ``dataset`` (an ``xarray.Dataset`` with a ``run`` dimension) and ``stability``.
+
+    Raises
+    ------
+    TypeError
+        When a source is none of the accepted kinds.
+    ArgumentError
+        For a bad argument (naming it, its value and the rule), or a nonlinear model.
+    UnstableError
+        For an unstable operating point without ``allow_unstable``.
+
+    Examples
+    --------
+    >>> import podsim
+    >>> runs = [podsim.maneuvers.constant(a, 2.0) for a in (1.0, 2.0)]
+    >>> podsim.simulate_batch("industrial-pod", runs, view="3dof", t_end=3.0).runs
+    2
+    """
+    from podsim.analysis.batch import MEASURES
+    from podsim.analysis.batch import simulate_batch as _batch
+
+    listed = sources if isinstance(sources, list | tuple) else [sources]
+    models = [_model_of(s, view, cushions) for s in listed]
+    return _batch(models, profiles, t_end, dt, measures=MEASURES if measures is None
+                  else measures, traces=traces, jobs=jobs, progress=progress,
+                  allow_unstable=allow_unstable)
 
 
 def _is_model(source: Any) -> bool:
