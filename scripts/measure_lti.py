@@ -1,7 +1,7 @@
 """Quick measurements of the exact LTI path and of batch simulation (not a test, not a benchmark).
 
     PYTHONPATH=src python scripts/measure_lti.py single          # one maneuver, old loop vs new
-    PYTHONPATH=src python scripts/measure_lti.py batch N JOBS    # N maneuvers, JOBS threads
+    PYTHONPATH=src python scripts/measure_lti.py batch N JOBS [MEASURES]  # N maneuvers
 
 Each batch measurement should run in its own process: peak memory is the process's maxrss.
 """
@@ -17,6 +17,7 @@ import scipy.linalg as sla
 
 import podsim
 from podsim.analysis import maneuvers as mv
+from podsim.analysis.batch import MEASURES
 from podsim.analysis.timeresponse import ExactSolver, StateSpace, simulate
 
 G = 9.80665
@@ -77,7 +78,7 @@ def single() -> None:
           f"simulate() {t_sim * 1e3:.1f} ms")
 
 
-def batch(count: int, jobs: int) -> None:
+def batch(count: int, jobs: int, wanted: tuple[str, ...]) -> None:
     model = podsim.linear_model("industrial-pod", "7dof")
     rng = np.random.default_rng(0)
     means = rng.uniform(0.1, 0.5, count) * G
@@ -85,10 +86,11 @@ def batch(count: int, jobs: int) -> None:
     profiles = [mv.standard(kinds[i % 3], float(means[i]), 10.0, bool(i % 2)) for i in
                 range(count)]
     t = time.perf_counter()
-    res = podsim.simulate_batch(model, profiles, t_end=15.0, dt=1e-3, jobs=jobs)
+    res = podsim.simulate_batch(model, profiles, t_end=15.0, dt=1e-3, jobs=jobs,
+                                measures=list(wanted))
     wall = time.perf_counter() - t
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"{count} maneuvers (7dof, 15 s at 1 ms), jobs {jobs}: {wall:.2f} s, "
+    print(f"{count} maneuvers (7dof, 15 s at 1 ms, {'+'.join(wanted)}), jobs {jobs}: {wall:.2f} s, "
           f"{count / wall:.0f} maneuvers/s, peak RSS {rss:.0f} MiB, runs {res.runs}")
 
 
@@ -96,4 +98,5 @@ if __name__ == "__main__":
     if sys.argv[1] == "single":
         single()
     else:
-        batch(int(sys.argv[2]), int(sys.argv[3]))
+        batch(int(sys.argv[2]), int(sys.argv[3]),
+              tuple(sys.argv[4].split(",")) if len(sys.argv) > 4 else MEASURES)

@@ -360,7 +360,7 @@ def _dataset(models: list[LinearModel], profiles: list[Profile], runs: list[tupl
             "trace_acceleration": ("run", "time", "dof"),
             "trace_gap": ("run", "time", "gap_element"),
             "trace_force": ("run", "time", "element"), "trace_dynamic": ("run", "time", "dof")}
-    data = {}
+    data: dict[str, Any] = {}
     for k, v in merged.items():
         if k in ("min_gap_element", "min_gap_ratio_element"):
             data[k] = ("run", np.array([gap_names[i] if i >= 0 else "" for i in v]))

@@ -280,28 +280,29 @@ def _decouple(a: np.ndarray) -> tuple[tuple[Block, ...], str]:
 
 def _clusters(lam: np.ndarray, bad: np.ndarray) -> list[np.ndarray]:
     """Groups of eigenvalues run as one coupled block: each ill-conditioned eigenvalue with
-    its nearest neighbour, merged where they share members, closed under conjugation."""
+    its nearest neighbour, merged where they share members. (A real matrix's eigenvalues
+    come in exact conjugates, so the clusters do too: a cluster is its own mirror image, run
+    in full with the real part taken, or has a mirror cluster, and one of the two runs, counted
+    twice; :func:`_blocks` checks it.)"""
     n = lam.size
-    parent = np.arange(n)
+    parent = list(range(n))
 
     def find(i: int) -> int:
         while parent[i] != i:
-            i = int(parent[i])
+            i = parent[i]
         return i
 
     def union(i: int, j: int) -> None:
         parent[find(i)] = find(j)
 
-    for i in np.flatnonzero(bad):
-        dist = np.abs(lam - lam[i])
-        dist[i] = np.inf
+    for worst in np.flatnonzero(bad).tolist():
+        dist = np.abs(lam - lam[worst])
+        dist[worst] = np.inf
         if n > 1:
-            union(int(i), int(np.argmin(dist)))
-    # The conjugate of a member belongs to the conjugate cluster; a member whose conjugate is
-    # in its own cluster makes the cluster self-conjugate (run in full, real part taken).
+            union(worst, int(np.argmin(dist)))
     roots: dict[int, list[int]] = {}
-    for i in range(n):
-        roots.setdefault(find(i), []).append(i)
+    for member in range(n):
+        roots.setdefault(find(member), []).append(member)
     return [np.array(v) for v in roots.values() if len(v) > 1]
 
 
@@ -518,23 +519,19 @@ def _forced(blk: Block, beta: np.ndarray, h: float, inputs: Inputs) -> np.ndarra
     else:
         w = inputs.start[..., None] * g0 + inputs.slope[..., None] * g1
     if inputs.run.size:
-        pf, pg0, pg1 = _hold(blk.T, blk.lam, beta, inputs.length)
+        _, pg0, pg1 = _hold(blk.T, blk.lam, beta, inputs.length)
         decay, _, _ = _hold(blk.T, blk.lam, beta, inputs.rest)
         piece = pg0 * inputs.value[:, None] + pg1 * inputs.rate[:, None]  # (n, p)
         piece = piece * decay if first else np.einsum("nij,nj->ni", decay, piece)
-        if first:
-            w[:, inputs.run, inputs.step] = 0.0
-            np.add.at(w, (slice(None), inputs.run, inputs.step), piece.T)
-        else:
-            w[inputs.run, inputs.step] = 0.0
-            np.add.at(w, (inputs.run, inputs.step), piece)
-        del pf
+        steps = np.moveaxis(w, 0, -1) if first else w  # (R, K, p), a view
+        steps[inputs.run, inputs.step] = 0.0
+        np.add.at(steps, (inputs.run, inputs.step), piece)
     return w
 
 
-def _windows(k: int) -> tuple[int, int]:
-    nb = -(-k // WINDOW)
-    return nb, nb * WINDOW - k
+def _windows(k: int) -> int:
+    """Windows of :data:`WINDOW` steps that cover k steps."""
+    return -(-k // WINDOW)
 
 
 def _diagonal(lam: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None) -> np.ndarray:
@@ -543,7 +540,7 @@ def _diagonal(lam: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None) -
     The start enters as part of the first step's drive (z[1] = P z0 + w[0]), so the windows
     all start from rest."""
     p, r, k = w.shape
-    nb, pad = _windows(k)
+    nb = _windows(k)
     length = WINDOW
     wb = np.zeros((p, r, nb * length), dtype=np.result_type(w, lam))
     wb[:, :, :k] = w
@@ -575,7 +572,7 @@ def _coupled(t: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None) -> n
     As :func:`_diagonal`, with the powers P^j of P = expm(T h) by products (j <= L: a few eps
     each; the doubling scan's P^(L 2^j) by squaring P^L)."""
     r, k, p = w.shape
-    nb, pad = _windows(k)
+    nb = _windows(k)
     length = WINDOW
     wb = np.zeros((r, nb * length, p), dtype=complex)
     wb[:, :k] = w

@@ -338,8 +338,10 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
             - (delta_dot * c)[:, source.gap_index]
         quasi = _nonlinear_quasi_static(source, profile, times)
     elif model.dynamic:
-        out = model.outputs()
-        qdd = states @ out.accel_map.T + np.outer(a_in, out.accel_input)
+        # The acceleration rows of the state space (what Outputs.accel_map holds), without
+        # building the force and gap maps too.
+        a_mat, b_vec = model.state_space()
+        qdd = states @ a_mat[n:2 * n].T + np.outer(a_in, b_vec[n:2 * n])
     else:
         qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) - v @ model.C
                                         - q @ model.K).T).T
