@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from podsim.analysis import stability
 from podsim.analysis.lti import Propagator, sample
@@ -267,7 +268,8 @@ def simulate_batch(models: LinearModel | Sequence[LinearModel],
         Also return every run's outputs against time (``trace_*`` variables, dimensions
         ``run, time, ...``): memory grows with runs x steps; needs one time grid for all runs.
     jobs : int
-        Threads working on chunks at once (>= 1); the results do not depend on it.
+        Threads working on chunks at once (>= 1), each with one BLAS thread; the results do
+        not depend on it.
     progress : callable, optional
         Called with a :class:`~podsim.core.progress.Progress` after each chunk.
     allow_unstable : bool
@@ -315,15 +317,18 @@ def simulate_batch(models: LinearModel | Sequence[LinearModel],
 
     results: list[dict[str, np.ndarray]] = []
     done = _progress(progress, len(tasks))
-    if jobs == 1 or len(tasks) == 1:
-        for task in tasks:
-            results.append(work(task))
-            done()
-    else:
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
-            for found in pool.map(work, tasks):
-                results.append(found)
+    # One BLAS thread per worker: jobs threads use jobs cores (not jobs x BLAS threads), and
+    # every chunk is computed by the same single-threaded kernels whatever jobs is.
+    with threadpool_limits(limits=1, user_api="blas"):
+        if jobs == 1 or len(tasks) == 1:
+            for task in tasks:
+                results.append(work(task))
                 done()
+        else:
+            with ThreadPoolExecutor(max_workers=jobs) as pool:
+                for found in pool.map(work, tasks):
+                    results.append(found)
+                    done()
     order = np.concatenate([np.array(t[1]) for t in tasks])
     return BatchResult(_dataset(model_list, profile_list, runs, grids, order, results,
                                 checked, traces), checked)

@@ -32,6 +32,7 @@ from typing import Any, Protocol
 import numpy as np
 import scipy.linalg as sla
 from scipy.integrate import solve_ivp
+from threadpoolctl import threadpool_limits
 
 from podsim.analysis.lti import Propagator, sample
 from podsim.analysis.maneuvers import Profile
@@ -116,12 +117,15 @@ class ExactSolver:
         if prop.states.size == 0:
             return out, {}
         x = x0
-        for i0, i1 in _uniform_stretches(times):
-            grid = times[i0:i1 + 1]
-            h = float(grid[-1] - grid[0]) / (i1 - i0)
-            zs = prop.run(h, sample([profile], grid), x)
-            out[i0:i1 + 1] = prop.states_of(zs)[0]
-            x = out[i1]
+        # Its matrix products are small: one BLAS thread is as fast, and does not fight the
+        # other processes (or batch workers) for the cores.
+        with threadpool_limits(limits=1, user_api="blas"):
+            for i0, i1 in _uniform_stretches(times):
+                grid = times[i0:i1 + 1]
+                h = float(grid[-1] - grid[0]) / (i1 - i0)
+                zs = prop.run(h, sample([profile], grid), x)
+                out[i0:i1 + 1] = prop.states_of(zs)[0]
+                x = out[i1]
         return out, {}
 
 
