@@ -150,6 +150,7 @@ def test_an_unstable_design_is_refused_unless_allowed(models: list[LinearModel])
     ({"dt": 0.0}, "dt"),
     ({"dt": 5.0, "t_end": 1.0}, "dt"),
     ({"measures": ["peak", "comfort"]}, "measures"),
+    ({"measures": []}, "measures"),
     ({"traces": "yes"}, "traces"),
     ({"jobs": 0}, "jobs"),
     ({"progress": 3}, "progress"),

@@ -213,9 +213,9 @@ def _check_args(models: Any, profiles: Any, t_end: Any, dt: Any, measures: Any, 
             raise ArgumentError(Problem(name, value, "must be a finite time > 0 s"))
     wanted = [measures] if isinstance(measures, str) else list(measures) \
         if isinstance(measures, Sequence) else measures
-    if not isinstance(wanted, list) or any(m not in MEASURES for m in wanted):
+    if not isinstance(wanted, list) or not wanted or any(m not in MEASURES for m in wanted):
         raise ArgumentError(Problem("measures", measures,
-                                    f"must be a list of {', '.join(MEASURES)}"))
+                                    f"must be a non-empty list of {', '.join(MEASURES)}"))
     if not isinstance(traces, bool):
         raise ArgumentError(Problem("traces", traces, "must be True or False"))
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
