@@ -483,8 +483,9 @@ def _nonlinear_check(context: _Context, profile: Profile, t_end: float,
 
 def _verification(context: _Context, view: str, cache: Path | None) -> Cached | str:
     """The paper's Table 2 check of ``view`` (from the cache in ``cache`` when it holds it),
-    or why it cannot run (MuJoCo or sympy missing: the ``verify`` extra)."""
-    from podsim.core.errors import MissingDependency
+    or why it cannot run (MuJoCo or sympy missing: the ``verify`` extra; a design the
+    engines do not model, such as pads on mounts)."""
+    from podsim.core.errors import DesignError, MissingDependency
 
     try:
         from podsim.verify.cache import cached_verify
@@ -492,6 +493,8 @@ def _verification(context: _Context, view: str, cache: Path | None) -> Cached | 
         return cached_verify(context.trim(), view, cache)
     except MissingDependency as exc:
         return str(exc)
+    except DesignError as exc:
+        return "; ".join(p.rule for p in exc.problems)
 
 
 def _speed_sweep(context: _Context) -> SpeedSweep:

@@ -22,7 +22,12 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Machine-readable output o
                                                       "(errors as JSON on stderr).")]
 
 
-def verify_command(design: DesignArg = "industrial-pod", model: ModelOpt = "3dof",
+#: The engines model rigid pads; the reference pod's pads are on mounts, so the default
+#: here is the first reference pod (its pads rigid).
+VERIFY_DEFAULT = "industrial-pod-v1"
+
+
+def verify_command(design: DesignArg = VERIFY_DEFAULT, model: ModelOpt = "3dof",
                    as_json: JsonOpt = False) -> None:
     """Frequencies and mode shapes of a view from our matrices, from MuJoCo and from Kane's
     equations (sympy), with relative errors, MAC and the constant-acceleration response."""

@@ -17,6 +17,10 @@ from podsim.design.io import design_hash
 from podsim.design.schema import Design
 from podsim.equilibrium import Equilibrium
 
+#: Why a design with mounted pads is not verified (the MuJoCo and sympy models carry rigid
+#: pads only; a pad's own freedom, its mount and its mass split are not built there).
+MOUNTED = ("the verification engines (MuJoCo, sympy) model rigid pads only; a pad on a mount "
+           "is not verified (the first reference pod, industrial-pod-v1, has rigid pads)")
 #: The views the engines rebuild.
 VIEWS = ("3dof", "7dof")
 #: The body every view has; module bodies are named after the design's modules.
@@ -152,12 +156,15 @@ def describe(eq: Equilibrium, view: str) -> PodDescription:
     Raises
     ------
     DesignError
-        For an unknown view, a module named "body", or a half vehicle without exactly two
-        modules.
+        For an unknown view, a module named "body", a half vehicle without exactly two
+        modules, or a pad on a mount (the engines' models have rigid pads).
     """
     if view not in VIEWS:
         raise DesignError(Problem("model", view, f"must be one of {', '.join(VIEWS)}"))
     design = eq.design
+    for name, pad in design.pads.items():
+        if getattr(pad, "mount", None) is not None:
+            raise DesignError(Problem(f"pads.{name}.mount", "set", MOUNTED), design.name)
     for m in design.modules:
         if m.name == BODY:
             raise DesignError(Problem("modules", m.name, f"'{BODY}' is the pod body's name in "
