@@ -59,6 +59,27 @@ def test_pressure_rates_vanish_at_the_trim_and_linearise_to_the_law(eq: Equilibr
     assert float(law.lift_at(pb, pc, amb)) == pytest.approx(eq.cushions[0].force, rel=1e-9)
 
 
+def test_pressure_jacobian_is_the_slope_of_the_rates_away_from_the_trim(eq: Equilibrium
+                                                                         ) -> None:
+    """At a strained state (pressures off their steady values, the gap at 60 %, the gap
+    closing at 1 mm/s) the law's analytic slopes equal central differences of its rates
+    (the stiff solver's Jacobian; 1e-6 relative, as above)."""
+    c = eq.parts.cushions[0]
+    law = c.model
+    assert isinstance(law, PlenumCushion)
+    amb, ps, h = eq.parts.ambient, c.supply_pressure, eq.cushions[0].gap
+    pb, pc = (float(p) for p in law.trim_pressures(ps, h, amb))
+    x1 = np.array([1.02 * pb, 0.97 * pc, 0.6 * h, -1e-3])
+
+    def f(x: np.ndarray) -> np.ndarray:
+        return np.ravel(law.pressure_rates(ps, x[0], x[1], x[2], x[3], amb))
+
+    jac = fd_jacobian(f, x1, np.array([1e-2, 1e-2, 1e-10, 1e-6]))
+    bb, bc, cb, cc, ch, cr = (float(a) for a in law.pressure_jacobian(ps, *x1, amb))
+    np.testing.assert_allclose(jac, [[bb, bc, 0.0, 0.0], [cb, cc, ch, cr]], rtol=1e-6,
+                               atol=1e-9)
+
+
 def test_reverse_flow_through_the_slot_and_the_inlet() -> None:
     """A cavity pushed above the body pressure sends air back through the slot (the rate of
     p_b rises, that of p_c falls), and a body above the supply back out of the inlet: the

@@ -480,6 +480,47 @@ class PlenumCushion:
         dpc = (rt * (m_l - m_e) - pc * self.plate_area * np.where(open_, gap_rate, 0.0)) / v_c
         return np.asarray(dpb, dtype=np.float64), np.asarray(dpc, dtype=np.float64)
 
+    def pressure_jacobian(self, p_supply: ArrayLike, p_body: ArrayLike, p_cavity: ArrayLike,
+                          gap: ArrayLike, gap_rate: ArrayLike, ambient: Ambient
+                          ) -> tuple[FloatArray, ...]:
+        """The derivatives of :meth:`pressure_rates` at a state: (d pb'/d pb, d pb'/d pc,
+        d pc'/d pb, d pc'/d pc, d pc'/d h, d pc'/d h') [SI], from the orifice law's own slopes
+        (an infinite slope, where an orifice's two pressures are equal, is taken as zero: the
+        stiff solver needs only an approximate Jacobian). No checks; broadcast."""
+        rt = R_AIR * ambient.temperature
+        srt = math.sqrt(rt)
+        ps, pb, pc, gap, rate = np.broadcast_arrays(
+            *(np.asarray(a, dtype=np.float64) for a in (p_supply, p_body, p_cavity, gap,
+                                                         gap_rate)))
+        open_ = gap > 0.0
+        h = np.maximum(gap, 0.0)
+        first = np.stack([ps, pb, pc])
+        second = np.stack([pb, pc, np.full_like(pc, ambient.pressure)])
+        forward = first >= second
+        up, down = np.where(forward, first, second), np.where(forward, second, first)
+        cond = np.stack([np.full_like(h, self.inlet_discharge * self.inlet_area / srt),
+                         np.full_like(h, self.lateral_discharge * self.lateral_area / srt),
+                         self.edge_discharge * self.perimeter * h / srt])
+        m, d_up, d_down = _orifice(cond, up, down, GAMMA_AIR)
+        d_up = np.where(np.isfinite(d_up), d_up, 0.0)
+        d_down = np.where(np.isfinite(d_down), d_down, 0.0)
+        # slope of the signed flow in its first and second pressure, either direction
+        d_first = np.where(forward, d_up, -d_down)
+        d_second = np.where(forward, d_down, -d_up)
+        v_c = self.plate_area * (self.cavity_depth + h)
+        m_l, m_e = np.where(forward[1], m[1], -m[1]), np.maximum(m[2], 0.0)
+        dpc = (rt * (m_l - m_e) - pc * self.plate_area * np.where(open_, rate, 0.0)) / v_c
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dme_dh = np.where(open_ & (h > 0.0), m_e / h, 0.0)
+        a_bb = rt * (d_second[0] - d_first[1]) / self.body_volume
+        a_bc = -rt * d_second[1] / self.body_volume
+        a_cb = rt * d_first[1] / v_c
+        a_cc = (rt * (d_second[1] - d_first[2])
+                - self.plate_area * np.where(open_, rate, 0.0)) / v_c
+        a_ch = np.where(open_, (-rt * dme_dh - dpc * self.plate_area) / v_c, 0.0)
+        a_cr = np.where(open_, -pc * self.plate_area / v_c, 0.0)
+        return a_bb, a_bc, a_cb, a_cc, a_ch, a_cr
+
     def lift_at(self, p_body: ArrayLike, p_cavity: ArrayLike, ambient: Ambient) -> FloatArray:
         """The lift [N] of given body and cavity pressures,
         ``F = (p_b - p_a)(A_b - A_p) + (p_c - p_a) A_p`` (the class docstring). No checks."""

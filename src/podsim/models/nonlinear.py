@@ -349,7 +349,7 @@ class NonlinearSystem:
     _event_rows: np.ndarray = field(init=False, repr=False)
     _event_gap0: np.ndarray = field(init=False, repr=False)
     _event_gain: np.ndarray = field(init=False, repr=False)
-    #: (dy'/dq, dy'/dq', dy'/dy, M^-1 df/dy) at the trim, with pressure states
+    #: (gap rows of the pressurised cushions, M^-1 df/dy), with pressure states
     _tangent: tuple[np.ndarray, ...] = field(init=False, repr=False, default=())
 
     def __post_init__(self) -> None:
@@ -367,13 +367,11 @@ class NonlinearSystem:
         set_(self, "_event_gain", np.array([lin.elements[i].gap_gain for i in index],
                                            dtype=float))
         p = self.model.pressures
-        if p is not None:  # the pressure states' tangent at the trim, for the Jacobian
+        if p is not None:  # the gap rows of the pressurised cushions and M^-1 df/dy
             cols = p.columns
             gain = np.array([lin.elements[int(i)].gap_gain for i in cols])
-            a_yy, a_yh, a_yr, f_y = p.tangent(np.array([lin.elements[int(i)].gap
-                                                        for i in cols]))
-            rows = lin.rows[cols] * gain[:, None]
-            set_(self, "_tangent", (a_yh @ rows, a_yr @ rows, a_yy,
+            f_y = p.tangent(np.array([lin.elements[int(i)].gap for i in cols]))[3]
+            set_(self, "_tangent", (lin.rows[cols] * gain[:, None],
                                     m_inv @ lin.rows[cols].T @ f_y))
 
     def speed(self, t: float) -> float:
@@ -394,10 +392,9 @@ class NonlinearSystem:
 
     def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
         """d x'/d x = [[0, I], [M^-1 df/dq, M^-1 df/dq']] at (t, x): the force laws' own
-        stiffness and damping derivatives (:meth:`GapForces.jacobian`). With pressure states
-        the mechanical part is exact and the pressures' rows and their coupling are the
-        tangent at the trim (an approximate Jacobian only slows the stiff solver's Newton
-        iteration; it does not change the answer)."""
+        stiffness and damping derivatives (:meth:`GapForces.jacobian`), and with pressure
+        states the volume dynamics' own slopes at the state
+        (:meth:`CushionPressures.state_jacobian`; the lift is linear in the pressures)."""
         model = self.model
         n = model.linear.size
         if model.pressures is None:
@@ -405,11 +402,15 @@ class NonlinearSystem:
             out = np.zeros((2 * n, 2 * n))
         else:
             assert model._forces_dynamic is not None
-            dq, dv = model._forces_dynamic.jacobian(x[:n], x[n:2 * n], self.speed(t))
+            q, v, y = x[:n], x[n:2 * n], x[2 * n:]
+            dq, dv = model._forces_dynamic.jacobian(q, v, self.speed(t))
             out = np.zeros((model.state_size,) * 2)
-            y_q, y_v, y_y, f_y = self._tangent
+            rows, f_y = self._tangent
+            gap = model.gaps(q)[0, model._pressure_gaps()]
+            a_yy, a_yh, a_yr = model.pressures.state_jacobian(y, gap, rows @ v)
             out[n:2 * n, 2 * n:] = f_y
-            out[2 * n:, :n], out[2 * n:, n:2 * n], out[2 * n:, 2 * n:] = y_q, y_v, y_y
+            out[2 * n:, :n], out[2 * n:, n:2 * n] = a_yh @ rows, a_yr @ rows
+            out[2 * n:, 2 * n:] = a_yy
         out[:n, n:2 * n] = np.eye(n)
         out[n:2 * n, :n] = self._m_inv @ dq
         out[n:2 * n, n:2 * n] = self._m_inv @ dv

@@ -112,6 +112,24 @@ class CushionPressures:
             out[:, idx, 1] = dpc / ps
         return out.reshape(pb.shape[0], -1)
 
+    def state_jacobian(self, y: np.ndarray, gap: np.ndarray, gap_rate: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(dy'/dy (2k x 2k, block diagonal), dy'/dh (2k x k), dy'/dh' (2k x k)) at one state
+        (``y`` 1-D, gaps and rates (k,)), from the law's own slopes
+        (:meth:`~podsim.forces.plenum.PlenumCushion.pressure_jacobian`)."""
+        pb, pc = self.pressures(y)
+        k = len(self.names)
+        a_yy, a_yh, a_yr = np.zeros((2 * k, 2 * k)), np.zeros((2 * k, k)), np.zeros((2 * k, k))
+        for law, idx in self.groups:
+            bb, bc, cb, cc, ch, cr = law.pressure_jacobian(
+                self.supply[idx], pb[0, idx], pc[0, idx], gap[idx], gap_rate[idx], self.ambient)
+            b, c = 2 * idx, 2 * idx + 1
+            # y = dp / p_s per cushion: the p_s scale cancels within a cushion's block
+            a_yy[b, b], a_yy[b, c], a_yy[c, b], a_yy[c, c] = bb, bc, cb, cc
+            a_yh[c, idx] = ch / self.supply[idx]
+            a_yr[c, idx] = cr / self.supply[idx]
+        return a_yy, a_yh, a_yr
+
     def rest(self, gap: np.ndarray) -> np.ndarray:
         """The steady states y at gaps ``gap`` [m] (instants, k); a gap at or below zero is
         held at the smallest one the law solves (1e-7 m: the pad face on the guideway)."""
