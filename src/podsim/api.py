@@ -629,7 +629,9 @@ def check(design: DesignLike, criteria: str | os.PathLike[str] | Mapping[str, An
     --------
     >>> import podsim
     >>> quick = {"cushion_gap": {"on": False}, "magnet_gap": {"on": False}}
-    >>> verdict = podsim.check("industrial-pod", quick)
+    >>> podsim.check("industrial-pod", quick).outcome
+    'PASS'
+    >>> verdict = podsim.check("industrial-pod-v1", quick)
     >>> verdict.outcome, [c.criterion for c in verdict.checks if c.passed is False][:2]
     ('FAIL', ['load_reserve', 'stiffness_ratio'])
     """
@@ -687,7 +689,7 @@ def speed_envelope(design: DesignLike, *, cushion_gap: float | None = None,
     Examples
     --------
     >>> import podsim
-    >>> env = podsim.speed_envelope("industrial-pod", samples=5, tol=1.0)
+    >>> env = podsim.speed_envelope("industrial-pod-v1", samples=5, tol=1.0)
     >>> env.levitates, 20.0 < env.liftoff_speed < 40.0
     (True, True)
     """

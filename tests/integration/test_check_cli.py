@@ -29,9 +29,10 @@ def _file(tmp_path: Path, text: str) -> str:
 def test_a_failing_pod_gets_the_answer_first_and_exit_code_1(tmp_path: Path) -> None:
     res = podsim("check", V1, "--criteria", _file(tmp_path, QUICK), "--jobs", "1")
     assert res.returncode == 1, res.stderr
-    first = res.stdout.splitlines()[0]
+    first = res.stdout.split("\n\n")[0]  # the answer's paragraph (it wraps)
     assert first.startswith("industrial-pod-v1: FAIL: the pod is not fit to run")
-    assert "cushion load reserve" in first and "cushion k h / F" in first
+    flat = " ".join(first.split())
+    assert "cushion load reserve" in flat and "cushion k h / F" in flat
     assert "  - cushion load reserve (largest lift / load): 1.03 is below the limit 1.3" in (
         res.stdout)
     assert "every check" in res.stdout and "the criteria" in res.stdout

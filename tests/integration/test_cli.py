@@ -102,7 +102,7 @@ def test_unwritable_outputs_exit_2(tmp_path: Path) -> None:
     afile.write_text("keep me", encoding="utf-8")
     res = podsim("study", "--out", str(afile))
     assert res.returncode == 2
-    assert "not a folder" in res.stderr
+    assert "not a folder" in " ".join(res.stderr.split())  # messages wrap
     assert afile.read_text(encoding="utf-8") == "keep me"
     assert "Traceback" not in res.stderr
 

@@ -221,5 +221,5 @@ def test_a_folder_of_the_users_is_not_touched(tmp_path: Path) -> None:
     mine.mkdir()
     (mine / "notes.txt").write_text("keep")
     res = podsim("simulate", V1, "--out", str(mine))
-    assert res.returncode == 2 and "podsim did not write" in res.stderr
+    assert res.returncode == 2 and "podsim did not write" in " ".join(res.stderr.split())
     assert [p.name for p in mine.iterdir()] == ["notes.txt"]

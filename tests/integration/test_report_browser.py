@@ -98,7 +98,7 @@ def test_report_loads_and_every_figure_is_in_the_dom(
         chromium: str, page: tuple[Path, dict[str, bytes]]) -> None:
     path, figures = page
     dom = browser.dump_dom(path, binary=chromium)
-    assert "<h1>podsim study: industrial-pod</h1>" in dom
+    assert "<h1>podsim study: industrial-pod-v1</h1>" in dom
     assert 'id="claims"' in dom and 'id="maneuvers"' in dom
     embedded = _IMG.findall(dom)
     assert len(embedded) == len(figures) == dom.count("<img")

@@ -129,7 +129,7 @@ def test_traces_off_keeps_memory_bounded(models: list[LinearModel],
 
 
 def test_the_api_accepts_designs_and_models(models: list[LinearModel]) -> None:
-    res = podsim.simulate_batch(["industrial-pod", models[1]], PROFILES[:2], view="3dof",
+    res = podsim.simulate_batch(["industrial-pod-v1", models[1]], PROFILES[:2], view="3dof",
                                 t_end=1.5, measures=["peak"])
     assert res.runs == 4 and set(res.dataset.data_vars) == {"peak", "peak_time"}
     assert res.stability[0].stable and bool(res.dataset["stable"].values.all())

@@ -32,7 +32,7 @@ def test_shipped_map_has_provenance_and_per_point_status(name: str) -> None:
                 "status_counts"):
         assert prov.get(key), key
     assert prov["command"].startswith("podsim cfd map")
-    assert len(doc["points"]) >= 30
+    assert len(doc["points"]) >= 20  # a map small enough to fit, large enough for degree 2
     assert {p["status"] for p in doc["points"]} <= {"converged", "unconverged", "failed"}
     for p in doc["points"]:
         assert p["reason"]  # every point says why it has its status

@@ -85,7 +85,7 @@ def test_modes_and_simulate_name_what_they_want() -> None:
 def test_functions_accept_every_natural_form_of_a_design() -> None:
     design = podsim.size("industrial-pod-v1")
     intent = podsim.load("industrial-pod-v1")
-    preset_file = Path(podsim.__file__).parent / "design" / "presets" / "industrial-pod.toml"
+    preset_file = Path(podsim.__file__).parent / "design" / "presets" / "industrial-pod-v1.toml"
     trims = {podsim.solve_equilibrium(src).pitch
              for src in ("industrial-pod-v1", preset_file, os.fspath(preset_file), intent, design)}
     assert len(trims) == 1  # the same pod, however it is named

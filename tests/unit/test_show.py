@@ -57,7 +57,7 @@ def test_run_table(eq: Equilibrium, screen: io.StringIO) -> None:
     _, found = run(build(eq, "7dof"), profile, t_end=15.0)
     show.print_run(found)
     text = screen.getvalue()
-    assert "braking-constant on the 7dof model of 'industrial-pod'" in text
+    assert "braking-constant on the 7dof model of 'industrial-pod-v1'" in text
     assert "settling [s]" in text and "peak at [s]" in text
     assert f"{found.peak['body_pitch'] * 1e3:.4g}" in text and "mrad" in text
     assert f"min cushion gap: {found.min_cushion_gap * 1e3:.4f} mm" in text  # type: ignore[operator]

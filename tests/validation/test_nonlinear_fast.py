@@ -165,7 +165,9 @@ def test_jacobian_matches_central_differences(view: str, tabulated: bool) -> Non
     entry holds both and still catches a missing term (the smallest element's entry is ~1e-3
     of the largest). Negative control: the linear view's constant Jacobian misses the
     strained state by much more than that."""
-    model = build_nonlinear(equilibrium("industrial-pod"), view, tabulated=tabulated)
+    # the gap laws' Jacobian (the pressure states' own: test_nonlinear_pressures.py)
+    model = build_nonlinear(equilibrium("industrial-pod-v1"), view, tabulated=tabulated,
+                            cushions="quasi-static")
     system = NonlinearSystem(model, mv.scurve(0.3 * G0, 10.0))
     n = model.linear.size
     assert check_jacobian(system, 0.0, np.zeros(2 * n)) < 1e-6
@@ -181,7 +183,8 @@ def test_jacobian_matches_central_differences(view: str, tabulated: bool) -> Non
 def test_jacobian_with_mounted_pads() -> None:
     """Mounted pads (the cushion law on the pad's own heave freedom): the same bound at a
     strained state."""
-    model = build_nonlinear(size("industrial-pod").replace({"pads.main.mount": MOUNT}), "3dof")
+    model = build_nonlinear(size("industrial-pod-v1").replace({"pads.main.mount": MOUNT}), "3dof",
+                            cushions="quasi-static")
     system = NonlinearSystem(model, mv.scurve(0.3 * G0, 10.0))
     q, v, _ = random_states(model, 1, 0.4, seed=4)
     assert check_jacobian(system, 2.0, np.concatenate([q[0], v[0]])) < 1e-6
@@ -191,8 +194,8 @@ def test_jacobian_in_skid_contact() -> None:
     """Resting on the skids below the lift-off speed (contact stiffness 7e8 N/m, damping and
     friction active) and sliding into them: the same bound as above; the states keep every
     skid at least 1 um from the kink at first contact (the steps are 1 nm)."""
-    model = build_nonlinear(size("industrial-pod").replace({"skids": SKIDS}), "3dof",
-                            start_speed=5.0)
+    model = build_nonlinear(size("industrial-pod-v1").replace({"skids": SKIDS}), "3dof",
+                            start_speed=5.0, cushions="quasi-static")
     x = model.rest_state()
     n = model.linear.size
     system = NonlinearSystem(model, mv.constant(0.5 * G0, 10.0, braking=True))
