@@ -202,7 +202,9 @@ def rows(quick: bool) -> list[Row]:
     # states: far less stiff, so the explicit RK45 is not limited by stability there).
     cases = [("7-DOF", podsim.linear_model("industrial-pod", "7dof"), PROFILES),
              ("7-DOF quasi-static cushions",
-              podsim.linear_model("industrial-pod", "7dof", cushions="quasi-static"),
+              # the first reference pod: on the default pod's mounted pads the quasi-static
+              # cushion (c(0) at every frequency) is unstable, and is refused
+              podsim.linear_model("industrial-pod-v1", "7dof", cushions="quasi-static"),
               ("constant",))]
     out: list[Row] = []
     for label, model, kinds in cases:

@@ -1,4 +1,5 @@
-"""(c) The nonlinear path: ``podsim.simulate`` on ``podsim.nonlinear_model("industrial-pod")``
+"""(c) The nonlinear path: ``podsim.simulate`` on the quasi-static nonlinear model of
+``industrial-pod-v1`` (rigid pads; ``build_nonlinear(..., cushions="quasi-static")``)
 (7-DOF, cushion and EDS force laws kept, LSODA) against a plain ``solve_ivp`` whose
 right-hand side is written here, in straightforward Python, from the same force laws.
 
@@ -140,9 +141,12 @@ def plain(rhs: PlainRHS, profile: Any, times: np.ndarray, method: str,
 def rows(quick: bool) -> list[Row]:
     import podsim
     from podsim.maneuvers import DEFAULT, standard
+    from podsim.models.nonlinear import build_nonlinear
 
-    eq = podsim.solve_equilibrium("industrial-pod")
-    model = podsim.nonlinear_model(eq, "7dof")
+    # The plain right-hand side is the quasi-static gap laws on rigid pads: the same physics
+    # as podsim's quasi-static nonlinear model of the first reference pod.
+    eq = podsim.solve_equilibrium("industrial-pod-v1")
+    model = build_nonlinear(eq, "7dof", cushions="quasi-static")
     rhs = PlainRHS(model, eq)
     t_end, dt = (0.003, 1e-3) if quick else (DEFAULT.t_end, 1e-3)
     times = np.linspace(0.0, t_end, round(t_end / dt) + 1)
