@@ -457,38 +457,22 @@ class PlenumCushion:
         (dp_b/dt, dp_c/dt) : tuple of ndarray [Pa/s]
         """
         rt = R_AIR * ambient.temperature
-        srt = math.sqrt(rt)
-        pb = np.asarray(p_body, dtype=np.float64)
-        pc = np.asarray(p_cavity, dtype=np.float64)
-        h = np.maximum(np.asarray(gap, dtype=np.float64), 0.0)
-        open_ = np.asarray(gap, dtype=np.float64) > 0.0
-        ps, pb, pc, h = np.broadcast_arrays(np.asarray(p_supply, dtype=np.float64), pb, pc, h)
-        # the three restrictions in one evaluation of the orifice law (the solver's inner
-        # loop): inlet p_s -> p_b and slot p_b -> p_c both ways, edge p_c -> p_a
-        first = np.stack([ps, pb, pc])
-        second = np.stack([pb, pc, np.full_like(pc, ambient.pressure)])
-        forward = first >= second
-        up, down = np.where(forward, first, second), np.where(forward, second, first)
-        cond = np.stack([np.full_like(h, self.inlet_discharge * self.inlet_area / srt),
-                         np.full_like(h, self.lateral_discharge * self.lateral_area / srt),
-                         self.edge_discharge * self.perimeter * h / srt])
-        m, _, _ = _orifice(cond, up, down, GAMMA_AIR)
+        _, pc, h, rate, open_, forward, m, _, _ = self._flows(p_supply, p_body, p_cavity, gap,
+                                                              gap_rate, ambient)
         m = np.where(forward, m, -m)
         m_in, m_l, m_e = m[0], m[1], np.maximum(m[2], 0.0)
         v_c = self.plate_area * (self.cavity_depth + h)
         dpb = rt * (m_in - m_l) / self.body_volume
-        dpc = (rt * (m_l - m_e) - pc * self.plate_area * np.where(open_, gap_rate, 0.0)) / v_c
+        dpc = (rt * (m_l - m_e) - pc * self.plate_area * np.where(open_, rate, 0.0)) / v_c
         return np.asarray(dpb, dtype=np.float64), np.asarray(dpc, dtype=np.float64)
 
-    def pressure_jacobian(self, p_supply: ArrayLike, p_body: ArrayLike, p_cavity: ArrayLike,
-                          gap: ArrayLike, gap_rate: ArrayLike, ambient: Ambient
-                          ) -> tuple[FloatArray, ...]:
-        """The derivatives of :meth:`pressure_rates` at a state: (d pb'/d pb, d pb'/d pc,
-        d pc'/d pb, d pc'/d pc, d pc'/d h, d pc'/d h') [SI], from the orifice law's own slopes
-        (an infinite slope, where an orifice's two pressures are equal, is taken as zero: the
-        stiff solver needs only an approximate Jacobian). No checks; broadcast."""
-        rt = R_AIR * ambient.temperature
-        srt = math.sqrt(rt)
+    def _flows(self, p_supply: ArrayLike, p_body: ArrayLike, p_cavity: ArrayLike,
+               gap: ArrayLike, gap_rate: ArrayLike, ambient: Ambient) -> tuple[Any, ...]:
+        """The three restrictions in one evaluation of the orifice law (the solver's inner
+        loop): inlet p_s -> p_b and slot p_b -> p_c, each from its higher pressure, and the
+        edge p_c -> p_a through L max(h, 0). (p_b, p_c, max(h, 0), h', h > 0, forward,
+        unsigned flows, d/d p_up, d/d p_down), the last four stacked over the three."""
+        srt = math.sqrt(R_AIR * ambient.temperature)
         ps, pb, pc, gap, rate = np.broadcast_arrays(
             *(np.asarray(a, dtype=np.float64) for a in (p_supply, p_body, p_cavity, gap,
                                                          gap_rate)))
@@ -502,6 +486,18 @@ class PlenumCushion:
                          np.full_like(h, self.lateral_discharge * self.lateral_area / srt),
                          self.edge_discharge * self.perimeter * h / srt])
         m, d_up, d_down = _orifice(cond, up, down, GAMMA_AIR)
+        return pb, pc, h, rate, open_, forward, m, d_up, d_down
+
+    def pressure_jacobian(self, p_supply: ArrayLike, p_body: ArrayLike, p_cavity: ArrayLike,
+                          gap: ArrayLike, gap_rate: ArrayLike, ambient: Ambient
+                          ) -> tuple[FloatArray, ...]:
+        """The derivatives of :meth:`pressure_rates` at a state: (d pb'/d pb, d pb'/d pc,
+        d pc'/d pb, d pc'/d pc, d pc'/d h, d pc'/d h') [SI], from the orifice law's own slopes
+        (an infinite slope, where an orifice's two pressures are equal, is taken as zero: the
+        stiff solver needs only an approximate Jacobian). No checks; broadcast."""
+        rt = R_AIR * ambient.temperature
+        _, pc, h, rate, open_, forward, m, d_up, d_down = self._flows(
+            p_supply, p_body, p_cavity, gap, gap_rate, ambient)
         d_up = np.where(np.isfinite(d_up), d_up, 0.0)
         d_down = np.where(np.isfinite(d_down), d_down, 0.0)
         # slope of the signed flow in its first and second pressure, either direction
