@@ -12,6 +12,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from podsim.core import checks
 from podsim.core.constants import GAMMA_AIR, R_AIR
+from podsim.core.errors import SolverError
 from podsim.forces.cushion_state import (
     _X_CRIT,
     ComplexArray,
@@ -24,6 +25,14 @@ from podsim.forces.cushion_state import (
 )
 from podsim.forces.gas import Ambient, _orifice
 from podsim.forces.roots import solve_decreasing
+
+#: Newton steps on both mass balances before the nested bracketed solve takes over (from the
+#: series estimate it needs 5-8 on the documented range).
+NEWTON_STEPS = 30
+#: Largest relative mismatch of the three flows accepted from the nested solve. Round-off
+#: alone gives up to ~1e-7 where one restriction takes a drop of ~1e-9 p_s (a wide-open slot:
+#: the square-root law amplifies the pressures' round-off); an early stop gives percents.
+BALANCE_TOL = 1e-5
 
 
 @dataclass(frozen=True)
@@ -52,9 +61,10 @@ class PlenumCushion:
     Every restriction is isentropic compressible orifice flow,
     ``mdot = C A p_up psi(p_down/p_up)/sqrt(R T)`` (:func:`podsim.forces.gas.orifice_mass_flow`),
     choked below the critical ratio 0.5283; at 100 Pa the edge leak is always choked. The steady
-    mass balance ``mdot_in(p_b) = mdot_l(p_b, p_c) = mdot_e(p_c, h)`` fixes p_b and p_c (nested
-    bracketed Newton: p_b in [p_c, p_s] for given p_c, then p_c in [p_a, p_s]; both residuals are
-    monotone, so the roots are unique).
+    mass balance ``mdot_in(p_b) = mdot_l(p_b, p_c) = mdot_e(p_c, h)`` fixes p_b and p_c (Newton
+    on both at once from the incompressible series estimate; where it does not converge, nested
+    bracketed Newton: p_b in [p_c, p_s] for given p_c, then p_c in [p_a, p_s]; both residuals
+    are monotone, so the roots are unique).
 
     Lift (thin walls, the lip underside has no area)::
 
@@ -175,12 +185,80 @@ class PlenumCushion:
         return self.footprint_area - self.plate_area, self.plate_area
 
     # solver ------------------------------------------------------------------------------
-    def _solve(self, ps: FloatArray, h: FloatArray, ambient: Ambient) -> _PlenumSolution:
-        pa = ambient.pressure
+    def _conductances(self, h: FloatArray, ambient: Ambient
+                      ) -> tuple[float, float, FloatArray]:
+        """C A / sqrt(R T) of the inlet, the lateral slot and the edge leak (area L h)."""
         srt = math.sqrt(R_AIR * ambient.temperature)
-        g_in = self.inlet_discharge * self.inlet_area / srt
-        g_l = self.lateral_discharge * self.lateral_area / srt
-        g_e = self.edge_discharge * self.perimeter * h / srt
+        return (self.inlet_discharge * self.inlet_area / srt,
+                self.lateral_discharge * self.lateral_area / srt,
+                self.edge_discharge * self.perimeter * h / srt)
+
+    def _start(self, ps: FloatArray, h: FloatArray, ambient: Ambient
+               ) -> tuple[FloatArray, FloatArray]:
+        """The incompressible series estimate of (p_b, p_c): each restriction takes a share of
+        p_s - p_a proportional to 1 / conductance^2."""
+        pa = ambient.pressure
+        g_in, g_l, g_e = self._conductances(h, ambient)
+        beta2 = (g_e / g_in) ** 2 + (g_e / g_l) ** 2
+        pc0 = pa + (ps - pa) / (1.0 + beta2)
+        pb0 = pc0 + (ps - pa) * (g_e / g_l) ** 2 / (1.0 + beta2)
+        return pb0, pc0
+
+    def _newton(self, ps: FloatArray, h: FloatArray, ambient: Ambient
+                ) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+        """Both mass balances at once: Newton on (p_b, p_c) with the analytic 2 x 2 Jacobian G.
+
+        det G = d1 d2 - d1 ue + u2 ue > 0 for the monotone restrictions (d1, d2 <= 0 < u2,
+        ue), so every step exists; a step that would leave p_a < p_c < p_b < p_s is halved
+        until it does not. Converged where the step is below 1e-13 (p_s - p_a); the
+        quadratic convergence leaves the last step's error at round-off (floored at 8 ulp of
+        p_s). Returns (p_b, p_c,
+        converged) per element; the nested solve takes the elements that did not converge.
+        """
+        pa = ambient.pressure
+        g_in, g_l, g_e = self._conductances(h, ambient)
+        gam = GAMMA_AIR
+        pb, pc = self._start(ps, h, ambient)
+        # Floored at a few ulp of p_s: near-equal pressures (a wide-open slot, p_s -> p_a at a
+        # high tube pressure) cannot be resolved below their round-off.
+        tol = np.maximum(1e-13 * (ps - pa), 8.0 * np.finfo(np.float64).eps * ps)
+        done = np.zeros(ps.shape, dtype=bool)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            for _ in range(NEWTON_STEPS):
+                m1, _, d1 = _orifice(g_in, ps, pb, gam)
+                m2, u2, d2 = _orifice(g_l, pb, pc, gam)
+                me, ue, _ = _orifice(g_e, pc, pa, gam)
+                n0, n1 = m1 - m2, m2 - me
+                j00, j01, j10, j11 = d1 - u2, -d2, u2, d2 - ue
+                det = j00 * j11 - j01 * j10
+                db = -(j11 * n0 - j01 * n1) / det
+                dc = -(j00 * n1 - j10 * n0) / det
+                good = np.isfinite(db) & np.isfinite(dc)
+                small = good & (np.abs(db) <= tol) & (np.abs(dc) <= tol)
+                db = np.where(good & ~done, db, 0.0)
+                dc = np.where(good & ~done, dc, 0.0)
+                for _ in range(60):  # halve the steps that leave the ordering
+                    nb, nc = pb + db, pc + dc
+                    out = ~((pa < nc) & (nc < nb) & (nb < ps))
+                    if not np.any(out):
+                        break
+                    db = np.where(out, 0.5 * db, db)
+                    dc = np.where(out, 0.5 * dc, dc)
+                else:
+                    nb, nc = np.where(out, pb, nb), np.where(out, pc, nc)
+                pb, pc = nb, nc
+                done |= small
+                if np.all(done):
+                    break
+        return pb, pc, done
+
+    def _nested(self, ps: FloatArray, h: FloatArray, ambient: Ambient
+                ) -> tuple[FloatArray, FloatArray]:
+        """The mass balances as two nested bracketed Newton solves (p_b in [p_c, p_s] for
+        given p_c, then p_c in [p_a, p_s]): slower than :meth:`_newton`, but bracketed, so
+        it converges wherever the balances have their (unique) root."""
+        pa = ambient.pressure
+        g_in, g_l, g_e = self._conductances(h, ambient)
         gam = GAMMA_AIR
 
         # Warm start of the inner solve: last (p_c, p_b) and the slope dp_b/dp_c (predictor).
@@ -208,11 +286,41 @@ class PlenumCushion:
             last["slope"] = dpb_dpc
             return m1 - me, d1 * dpb_dpc - ue
 
-        # Start from the incompressible series estimate; Newton takes over from there.
-        beta2 = (g_e / g_in) ** 2 + (g_e / g_l) ** 2
-        pc0 = pa + (ps - pa) / (1.0 + beta2)
+        _, pc0 = self._start(ps, h, ambient)
         pc = solve_decreasing(outer, np.full_like(ps, pa), ps, pc0, what="cavity pressure p_c")
-        pb = inner(pc)
+        return inner(pc), pc
+
+    def _check_balance(self, ps: FloatArray, h: FloatArray, pb: FloatArray, pc: FloatArray,
+                       ambient: Ambient) -> None:
+        """Refuse a nested solution whose flows do not balance: its stopping rule (a Newton
+        step below the tolerance) can stop early where the slot's slopes are steep."""
+        g_in, g_l, g_e = self._conductances(h, ambient)
+        m1, _, _ = _orifice(g_in, ps, pb, GAMMA_AIR)
+        m2, _, _ = _orifice(g_l, pb, pc, GAMMA_AIR)
+        me, _, _ = _orifice(g_e, pc, ambient.pressure, GAMMA_AIR)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            err = np.maximum(np.abs(m1 - m2), np.abs(m2 - me)) / m1
+        bad = ~(err <= BALANCE_TOL)
+        if np.any(bad):
+            i = int(np.argmax(bad))
+            raise SolverError(f"plenum cushion: the mass balance did not converge at p_s = "
+                              f"{ps[i]:g} Pa, h = {h[i]:g} m (flows differ by {err[i]:.2g} of "
+                              f"the inlet flow)")
+
+    def _solve(self, ps: FloatArray, h: FloatArray, ambient: Ambient) -> _PlenumSolution:
+        pa = ambient.pressure
+        g_in, g_l, g_e = self._conductances(h, ambient)
+        gam = GAMMA_AIR
+        new_b, new_c, converged = self._newton(ps, h, ambient)
+        pb: FloatArray = np.array(new_b, dtype=np.float64).reshape(-1)
+        pc: FloatArray = np.array(new_c, dtype=np.float64).reshape(-1)
+        ok = np.asarray(converged, dtype=bool).reshape(-1)
+        if not np.all(ok):
+            rest = np.logical_not(ok)
+            pb[rest], pc[rest] = self._nested(ps.reshape(-1)[rest], h.reshape(-1)[rest], ambient)
+            self._check_balance(ps.reshape(-1)[rest], h.reshape(-1)[rest], pb[rest], pc[rest],
+                                ambient)
+        pb, pc = pb.reshape(ps.shape), pc.reshape(ps.shape)
 
         _, _, d1 = _orifice(g_in, ps, pb, gam)
         _, u2, d2 = _orifice(g_l, pb, pc, gam)
@@ -390,18 +498,42 @@ class PlenumCushion:
         """
         ps, h = _inputs(p_supply, gap, ambient)
         checks.require(ps.size == 1, "p_supply, gap", ps.shape, "must be scalars")
-        sol = self._solve(ps.reshape(1), h.reshape(1), ambient)
-        e, w, a = self._matrices(sol, ambient)
-        e, w, g, g_h = e[0], w[0], sol.jac[0], sol.g_h[0]
-        ew = w / e
-        return PadDynamics(
-            A=g / e[:, None],
-            B=(g_h - g @ ew) / e,
-            C=-a,
-            D=float(a @ ew),
-            c=0.0,
-            labels=("body_pressure", "cavity_pressure"),
-        )
+        return self.state_spaces(ps.reshape(1), h.reshape(1), ambient)[0]
+
+    def state_spaces(self, p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient
+                     ) -> list[PadDynamics]:
+        """:meth:`state_space` at many operating points, with one vectorised mass-balance
+        solve (a view's cushions share one law at different gaps).
+
+        Parameters
+        ----------
+        p_supply : array_like
+            Supply pressures p_s [Pa], absolute, > ambient pressure.
+        gap : array_like
+            Air gaps h [m], > 0 (broadcast with ``p_supply``).
+        ambient : Ambient
+            Tube state (p_a, T).
+
+        Returns
+        -------
+        list of PadDynamics
+            One per point of the broadcast inputs, flattened in C order.
+        """
+        ps, h = _inputs(p_supply, gap, ambient)
+        sol = self._solve(ps.reshape(-1), h.reshape(-1), ambient)
+        e_all, w_all, a = self._matrices(sol, ambient)
+        out = []
+        for e, w, g, g_h in zip(e_all, w_all, sol.jac, sol.g_h, strict=True):
+            ew = w / e
+            out.append(PadDynamics(
+                A=g / e[:, None],
+                B=(g_h - g @ ew) / e,
+                C=-a,
+                D=float(a @ ew),
+                c=0.0,
+                labels=("body_pressure", "cavity_pressure"),
+            ))
+        return out
 
     def trim_pressures(self, p_supply: ArrayLike, gap: ArrayLike, ambient: Ambient
                        ) -> tuple[FloatArray, FloatArray]:

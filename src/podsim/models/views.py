@@ -29,6 +29,7 @@ from podsim.equilibrium import solve as solve_equilibrium
 from podsim.forces.cushion_map import CushionMap
 from podsim.forces.cushion_state import PadDynamics, spring_damper_dynamics
 from podsim.forces.inductrack import circuit_dynamics
+from podsim.forces.plenum import PlenumCushion
 from podsim.models.kinematics import X_AXIS, Z_AXIS, Dof, RigidBody, SpringDamper
 from podsim.models.linear import CUSHION_OPTIONS, PAD_HEAVE, LinearModel, assemble
 
@@ -221,6 +222,7 @@ def _cushions(eq: Equilibrium, body: str, cushions: str) -> _CushionParts:
     """
     cg = eq.parts.mass.cg
     out = _CushionParts([], {}, [], [], [])
+    realised = _plenum_dynamics(eq) if cushions == "dynamic" else {}
     for el, c in zip(eq.parts.cushions, eq.cushions, strict=True):
         point = placed(eq, np.array([c.x + cg[0], c.y + cg[1], 0.0]))
         on = body
@@ -238,8 +240,26 @@ def _cushions(eq: Equilibrium, body: str, cushions: str) -> _CushionParts:
         out.elements.append(SpringDamper(c.name, ElementKind.CUSHION, on, point, Z_AXIS,
                                          c.stiffness, c.damping, preload=c.force, gap=c.gap))
         if cushions == "dynamic":
-            out.dynamics[c.name] = _pad_dynamics(eq, el, c)
+            out.dynamics[c.name] = realised.get(c.name) or _pad_dynamics(eq, el, c)
     return out
+
+
+def _plenum_dynamics(eq: Equilibrium) -> dict[str, PadDynamics]:
+    """The realisations of the plenum cushions without a damping override, one vectorised
+    solve per law (the same as :func:`_pad_dynamics` of each, to round-off)."""
+    groups: dict[PlenumCushion, list[tuple[CushionElement, CushionResult]]] = {}
+    for el, c in zip(eq.parts.cushions, eq.cushions, strict=True):
+        if el.damping_override is None and isinstance(el.model, PlenumCushion):
+            try:
+                groups.setdefault(el.model, []).append((el, c))
+            except TypeError:  # an unhashable law (array coefficients): realised on its own
+                continue
+    found: dict[str, PadDynamics] = {}
+    for law, members in groups.items():
+        dyn = law.state_spaces([el.supply_pressure for el, _ in members],
+                               [c.gap for _, c in members], eq.parts.ambient)
+        found.update({c.name: d for (_, c), d in zip(members, dyn, strict=True)})
+    return found
 
 
 def _pad_dynamics(eq: Equilibrium, el: CushionElement, c: CushionResult) -> PadDynamics:
