@@ -631,13 +631,22 @@ def check(design: DesignLike, criteria: str | os.PathLike[str] | Mapping[str, An
 
     Examples
     --------
+    The full check of the reference pod (minutes: it runs the nonlinear maneuvers):
+
     >>> import podsim
-    >>> quick = {"cushion_gap": {"on": False}, "magnet_gap": {"on": False}}
-    >>> podsim.check("industrial-pod", quick).outcome
+    >>> podsim.check("industrial-pod").outcome  # doctest: +SKIP
     'PASS'
-    >>> verdict = podsim.check("industrial-pod-v1", quick)
+
+    The trim and damping criteria alone, with the criteria that need the maneuvers and the
+    cruise over the guideway turned off (seconds):
+
+    >>> off = ("cushion_gap", "magnet_gap", "comfort_vertical", "comfort_total",
+    ...        "comfort_nmv", "guideway_gap", "guideway_comfort")
+    >>> verdict = podsim.check("industrial-pod-v1", {name: {"on": False} for name in off})
     >>> verdict.outcome, [c.criterion for c in verdict.checks if c.passed is False][:2]
     ('FAIL', ['load_reserve', 'stiffness_ratio'])
+    >>> sorted({c.criterion for c in verdict.checks} & set(off))
+    []
     """
     from podsim.core.errors import ArgumentError, Problem
     from podsim.fitness.criteria import load_criteria
