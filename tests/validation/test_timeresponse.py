@@ -3,7 +3,8 @@
 Tolerances: the exact solver's only error is the round-off of expm and of ~10^4 matrix-vector
 steps (~1e-13 relative), so closed forms are held to 1e-9 of the response's scale. The ODE
 path (Radau, rtol 1e-10) is held to 1e-7 of the peak: its global error grows with the number
-of periods integrated (~600 of the 40 Hz mode) and was measured at ~1e-11.
+of periods integrated and was measured at ~1e-11 over ~600 periods of the 40 Hz mode (the
+comparison here integrates ~120).
 """
 
 from __future__ import annotations
@@ -107,13 +108,18 @@ def test_exact_solver_is_step_size_independent(pod: dict[str, LinearModel]) -> N
                                atol=1e-8)
 
 
+#: The ODE reference runs short maneuvers (T = 2 s): Radau at rtol 1e-10 costs time in
+#: proportion to the span, and what is compared does not need the 10 s ones: the exact
+#: solver's states across every kind of knot (a step on and off, a ramp, jerk segments) and
+#: the free decay after the maneuver (1 s: ~40 periods of the 40 Hz mode; 2 s for the slower
+#: 3-DOF view). A jerk of 20 m/s^3 keeps the 2 s S-curve a trapezoid (J >= 4 a_mean / T).
 @pytest.mark.parametrize(("view", "kind", "braking"), [("7dof", "constant", False),
                                                        ("3dof", "linear", True),
                                                        ("3dof", "scurve", False)])
 def test_exact_solver_agrees_with_solve_ivp(pod: dict[str, LinearModel], view: str, kind: str,
                                             braking: bool) -> None:
-    p = mv.standard(kind, A, 10.0, braking)
-    t_end = 11.0 if view == "7dof" else 15.0  # 11 s covers the 7-DOF step off at T = 10 s
+    p = mv.standard(kind, A, 2.0, braking, jerk=20.0)
+    t_end = 3.0 if view == "7dof" else 4.0
     exact = simulate(pod[view], p, t_end=t_end)
     ode = simulate(pod[view], p, t_end=t_end, solver="ode")
     for var in ("displacement", "velocity"):
