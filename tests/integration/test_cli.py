@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
 from clirun import podsim
@@ -35,10 +36,17 @@ def test_validate_preset() -> None:
     assert "valid intent" in res.stdout
 
 
-def test_equilibrium_json_balances() -> None:
+@pytest.fixture(scope="module")
+def trim() -> dict[str, Any]:
+    """``podsim equilibrium --json`` of the default pod, run once for the tests that read it."""
     res = podsim("equilibrium", "--json")
     assert res.returncode == 0, res.stderr
-    data = json.loads(res.stdout)
+    data: dict[str, Any] = json.loads(res.stdout)
+    return data
+
+
+def test_equilibrium_json_balances(trim: dict[str, Any]) -> None:
+    data = trim
     elements = data["cushions"] + data["magnets"]
     total = sum(e["force"] for e in elements)
     assert abs(total - data["weight"]) <= 1e-9 * data["weight"]
@@ -83,9 +91,9 @@ def test_bad_input_writes_nothing(broken: Path, tmp_path: Path) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
-def test_off_design_speed() -> None:
+def test_off_design_speed(trim: dict[str, Any]) -> None:
     slow = json.loads(podsim("equilibrium", "--json", "--speed", "100 km/h").stdout)
-    fast = json.loads(podsim("equilibrium", "--json").stdout)
+    fast = trim
     # Below cruise the arrays lift less (Post: v^2/(v^2 + v_t^2)), the cushions more.
     assert slow["eds_force"] < fast["eds_force"]
     assert slow["speed"] == pytest.approx(100 / 3.6)
@@ -108,11 +116,17 @@ def test_unwritable_outputs_exit_2(tmp_path: Path) -> None:
 
 
 def test_presets_are_listed_and_valid() -> None:
+    import podsim as lib
+
     names = podsim("design", "list").stdout.split()
     assert {"industrial-pod-v1", "asymmetric-pod"} <= set(names)
+    # Every listed preset through the function `design validate` calls (one process instead of
+    # one per preset); the command itself on one of them here and in test_validate_preset.
     for name in names:
-        res = podsim("design", "validate", name)
-        assert res.returncode == 0, res.stderr
+        assert lib.validate(name).name == name
+    res = podsim("design", "validate", "asymmetric-pod", "--json")
+    assert res.returncode == 0, res.stderr
+    assert json.loads(res.stdout)["valid"] is True
     res = podsim("size", "asymmetric-pod", "--json")
     assert res.returncode == 0, res.stderr
 

@@ -93,6 +93,7 @@ def test_simulate_bad_input_exits_2_naming_the_option(tmp_path: Path, args: list
     assert res.returncode == 2, res.stdout + res.stderr
     assert field in res.stderr
     assert "Traceback" not in res.stderr
+    assert "invalid argument" in res.stderr and "invalid design" not in res.stderr
     assert not out.exists()
 
 
@@ -170,10 +171,9 @@ def test_json_errors_go_to_stderr_as_json() -> None:
     assert doc["problems"][0]["field"] == "--dt" and doc["problems"][0]["value"] == 0.0
 
 
-@pytest.mark.parametrize("args", [["--dt", "0 s"], ["--solver", "euler"], ["--model", "9dof"],
-                                  ["--profile", "zigzag"], ["--out", ""]])
-def test_argument_errors_are_not_design_errors(args: list[str]) -> None:
-    res = podsim("simulate", V1, *args)
+def test_an_empty_out_is_an_argument_error_not_a_design_error() -> None:
+    # The other argument errors are checked for the same in the test of bad input above.
+    res = podsim("simulate", V1, "--out", "")
     assert res.returncode == 2
     assert "invalid argument" in res.stderr and "invalid design" not in res.stderr
 
