@@ -24,7 +24,7 @@ def main() -> None:
     kinds = ("constant", "linear", "scurve")
     print(f"CG height {cg_z:.3f} m; touchdown-free mean deceleration [g] over 10 s")
     print(f"{'link z [m]':>10} {'h [m]':>7} " + " ".join(f"{k:>9}" for k in kinds))
-    for z in (0.3, 0.45, 0.6, 0.75, 0.9):
+    for z in (0.3, 0.6, 0.9):
         variant = design.replace({"modules[0].z": z, "modules[1].z": z})
         model = podsim.linear_model(variant, "7dof")
         limits = []
