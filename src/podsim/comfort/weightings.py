@@ -43,7 +43,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy import signal as sps
 
 from podsim.comfort import _args
 from podsim.core.errors import ArgumentError, Problem
@@ -221,8 +220,17 @@ def zpk(name: str) -> tuple[np.ndarray, np.ndarray, float]:
     return _zpk(get(name).sections())
 
 
+def _signal() -> Any:
+    """scipy.signal, imported on first use: it pulls in scipy.stats, about a second of every
+    command's start-up otherwise."""
+    from scipy import signal
+
+    return signal
+
+
 def _zpk(sections: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray, float]:
     zeros, poles, gain = [], [], 1.0
+    sps = _signal()
     for num, den in sections:
         z, p, k = sps.tf2zpk(num, den)
         zeros.extend(z)
@@ -260,6 +268,7 @@ def sos(name: str, fs: float) -> np.ndarray:
                                     f"({top:g} Hz) for the bilinear filter; use the exact "
                                     "method instead"))
     z, p, k = _zpk(w.sections(warp=rate))
+    sps = _signal()
     zd, pd, kd = sps.bilinear_zpk(z, p, k, rate)
     return np.asarray(sps.zpk2sos(zd, pd, kd))
 
@@ -303,7 +312,7 @@ def weight(name: str, signal: Any, fs: float, method: str = "exact",
         if periodic:
             raise ArgumentError(Problem("periodic", periodic,
                                         "applies to the exact method only"))
-        return np.asarray(sps.sosfilt(sos(name, rate), x))
+        return np.asarray(_signal().sosfilt(sos(name, rate), x))
     n = x.size if periodic else 1 << math.ceil(math.log2(2 * x.size))
     spectrum = np.fft.rfft(x, n)
     spectrum *= response(name, np.fft.rfftfreq(n, 1.0 / rate))

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.optimize import linear_sum_assignment
 
 #: A mode is rigid when ``omega^2 <= RIGID_TOL * max |omega^2|``. Round-off leaves a rigid
 #: mode at ~1e-17 of the largest ``omega^2`` (the 7-DOF presets' surge: 1e-19, 1e-17), and the
@@ -183,6 +182,8 @@ def pair_modes(ours: np.ndarray, other: np.ndarray, weight: np.ndarray, *,
     table = mac_table(ours, other, weight)
     if scale is not None:
         table = table * np.asarray(scale, dtype=float)[None, :]
+    from scipy.optimize import linear_sum_assignment  # scipy.optimize: ~0.3 s to import
+
     rows, cols = linear_sum_assignment(-table)
     order = np.full(table.shape[0], -1, dtype=int)
     order[rows] = cols
