@@ -112,7 +112,14 @@ from podsim.models.kinematics import (
     selection,
 )
 from podsim.models.linear import LinearModel
-from podsim.models.nonlinear_rhs import CLAMP, GapForces, SpeedCurve, Touchdown, build_forces
+from podsim.models.nonlinear_rhs import (
+    CLAMP,
+    GapForces,
+    SpeedCurve,
+    StateRates,
+    Touchdown,
+    build_forces,
+)
 from podsim.models.pressures import CushionPressures
 from podsim.models.views import _front_rear, _shares, build, placed
 
@@ -364,6 +371,9 @@ class NonlinearSystem:
     _event_gain: np.ndarray = field(init=False, repr=False)
     #: (gap rows of the pressurised cushions, M^-1 df/dy), with pressure states
     _tangent: tuple[np.ndarray, ...] = field(init=False, repr=False, default=())
+    #: x' of one state with M^-1 folded in; None: the general evaluation (skids, chains,
+    #: untabulated laws)
+    _rates: StateRates | None = field(init=False, repr=False, default=None)
 
     def __post_init__(self) -> None:
         lin = self.model.linear
@@ -386,12 +396,24 @@ class NonlinearSystem:
             f_y = p.tangent(np.array([lin.elements[int(i)].gap for i in cols]))[3]
             set_(self, "_tangent", (lin.rows[cols] * gain[:, None],
                                     m_inv @ lin.rows[cols].T @ f_y))
+            assert self.model._forces_dynamic is not None
+            set_(self, "_rates", StateRates.of(
+                self.model._forces_dynamic, m_inv, lin.b, self.model.state_size, p.kernel,
+                lin.rows[cols] * gain[:, None],
+                np.array([lin.elements[int(i)].gap for i in cols], dtype=float),
+                lin.rows[cols], p.lift(np.zeros((1, p.size)))[0], f_y))
+        else:
+            set_(self, "_rates", StateRates.of(self.model.forces, m_inv, lin.b,
+                                               self.model.state_size))
 
     def speed(self, t: float) -> float:
         """v(t) = v(0) + Delta v(t) [m/s]."""
         return self.model.speed + self._speed(t)
 
     def derivative(self, t: float, x: np.ndarray, a: float) -> np.ndarray:
+        """x' at time ``t`` [s], state ``x`` and input acceleration ``a`` [m/s^2]."""
+        if self._rates is not None:
+            return self._rates(x, a, self.speed(t))
         model = self.model
         n = model.linear.size
         sp = np.array([self.speed(t)])
@@ -403,6 +425,14 @@ class NonlinearSystem:
         return np.concatenate([x[n:2 * n], self._m_inv @ f + self._b * a,
                                model.pressure_rates(q, v, y)[0]])
 
+    def derivative_event(self, t: float, x: np.ndarray, a: float) -> tuple[np.ndarray, float]:
+        """(:meth:`derivative`, :meth:`touchdown`) in one evaluation (the gaps are computed
+        once)."""
+        if self._rates is not None and not self.model.skids:
+            rates, low = self._rates.rates(x, a, self.speed(t))
+            return rates, low - TOUCHDOWN_GAP
+        return self.derivative(t, x, a), self.touchdown(t, x)
+
     def jacobian(self, t: float, x: np.ndarray) -> np.ndarray:
         """d x'/d x = [[0, I], [M^-1 df/dq, M^-1 df/dq']] at (t, x): the force laws' own
         stiffness and damping derivatives (:meth:`GapForces.jacobian`), and with pressure
@@ -410,24 +440,40 @@ class NonlinearSystem:
         (:meth:`CushionPressures.state_jacobian`; the lift is linear in the pressures)."""
         model = self.model
         n = model.linear.size
+        if self._rates is not None:
+            out = np.zeros((model.state_size,) * 2)
+            out[:n, n:2 * n] = np.eye(n)
+            out[n:2 * n, :n], out[n:2 * n, n:2 * n] = \
+                self._rates.mechanical_jacobian(x, self.speed(t))
+            if model.pressures is not None:
+                self._pressure_jacobian(x, out)
+            return out
         if model.pressures is None:
             dq, dv = model.forces.jacobian(x[:n], x[n:], self.speed(t))
             out = np.zeros((2 * n, 2 * n))
         else:
             assert model._forces_dynamic is not None
-            q, v, y = x[:n], x[n:2 * n], x[2 * n:]
-            dq, dv = model._forces_dynamic.jacobian(q, v, self.speed(t))
+            dq, dv = model._forces_dynamic.jacobian(x[:n], x[n:2 * n], self.speed(t))
             out = np.zeros((model.state_size,) * 2)
-            rows, f_y = self._tangent
-            gap = model.gaps(q)[0, model._pressure_gaps()]
-            a_yy, a_yh, a_yr = model.pressures.state_jacobian(y, gap, rows @ v)
-            out[n:2 * n, 2 * n:] = f_y
-            out[2 * n:, :n], out[2 * n:, n:2 * n] = a_yh @ rows, a_yr @ rows
-            out[2 * n:, 2 * n:] = a_yy
+            self._pressure_jacobian(x, out)
         out[:n, n:2 * n] = np.eye(n)
         out[n:2 * n, :n] = self._m_inv @ dq
         out[n:2 * n, n:2 * n] = self._m_inv @ dv
         return out
+
+    def _pressure_jacobian(self, x: np.ndarray, out: np.ndarray) -> None:
+        """The pressure states' blocks of the Jacobian, in place: M^-1 df/dy and the volume
+        dynamics' own slopes at the state."""
+        model = self.model
+        assert model.pressures is not None
+        n = model.linear.size
+        q, v, y = x[:n], x[n:2 * n], x[2 * n:]
+        rows, f_y = self._tangent
+        gap = model.gaps(q)[0, model._pressure_gaps()]
+        a_yy, a_yh, a_yr = model.pressures.state_jacobian(y, gap, rows @ v)
+        out[n:2 * n, 2 * n:] = f_y
+        out[2 * n:, :n], out[2 * n:, n:2 * n] = a_yh @ rows, a_yr @ rows
+        out[2 * n:, 2 * n:] = a_yy
 
     def closest(self, x: np.ndarray) -> str:
         """Name of the gap element with the smallest gap in state ``x``."""

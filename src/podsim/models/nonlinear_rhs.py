@@ -46,6 +46,7 @@ has no column. The cushion and EDS damping stay the linear view's (in C), as in 
 
 from __future__ import annotations
 
+from bisect import bisect_left
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -489,8 +490,6 @@ class SpeedCurve:
         return cls(starts, length, base, accel, jerk, times[-1] if times else 0.0, v_k)
 
     def __call__(self, t: float) -> float:
-        from bisect import bisect_left
-
         if t > self.end:
             return self.final
         k = bisect_left(self.starts, t) - 1  # the last piece with t_k < t
@@ -498,3 +497,219 @@ class SpeedCurve:
             return 0.0
         tau = min(t - self.starts[k], self.length[k])
         return self.base[k] + self.accel[k] * tau + 0.5 * self.jerk[k] * tau**2
+
+
+@dataclass(frozen=True)
+class StateRates:
+    """x' = f(x, a, v) of one state x = [q, q', y] and its Jacobian, every map premultiplied
+    by M^-1 (the time solver's inner loop; :class:`podsim.models.nonlinear.NonlinearSystem`).
+
+    With the forces of :class:`GapForces` (tabulated cushions and EDS arrays) and the plenum
+    pressure states y (:mod:`podsim.models.pressures`)::
+
+        q'' = c + A_q q + A_v q' + A_y y + W [F_t(g_t), F_a(g_a, v), D_a(g_a, v)] + M^-1 b a
+        g = g0 + R q,   W = M^-1 [R_t^T, R_a^T, -P^T]
+
+    c = M^-1 (base + R_p^T F_p(0)) holds the trim forces, A_q = -M^-1 K_rest, A_v = -M^-1 C,
+    A_y = M^-1 R_p^T dF_p/dy (the lift is linear in the pressures); one matrix [A | W | c |
+    M^-1 b] times [x, F, 1, a] gives q''. The tabulated cushions' knots are uniform in log
+    gap (:func:`podsim.models.nonlinear._table` tabulates on a geometric grid), so a
+    cushion's interval is ``floor((ln g - x_0) / h)``, no search (off a uniform grid a search
+    finds it). The same laws as :meth:`GapForces.internal_force` (a test compares the two on
+    random states); models with untabulated laws, magnet chains or skids use
+    :class:`GapForces` itself (:meth:`of` returns None).
+    """
+
+    n: int
+    size: int
+    matrix: np.ndarray  # [A_q, A_v, A_y | W | c | M^-1 b] (n, size + k_t + 2 k_a + 2)
+    gap_rows: np.ndarray  # R: tabulated cushions, arrays, pressurised cushions (gain in)
+    gap0: np.ndarray
+    counts: tuple[int, int]  # k_t, k_a
+    slope_map: np.ndarray  # W (n, k_t + 2 k_a)
+    slope_rows: np.ndarray  # [R_t; R_a; R_a]: the rows of each entry of W
+    tables: _Tables | None
+    lookup: tuple[Any, ...]  # (x_0, 1 / h, first interval) per cushion, or () to search
+    coef: np.ndarray  # the joined spline's coefficients, (intervals, 4), highest first
+    top: float  # the smallest tabulated gap limit [m] (a quick check before the exact one)
+    arrays: _Arrays | None
+    vt: float | None  # the arrays' common transition speed (None: they differ)
+    eds_speed: float | None
+    eds_c0: np.ndarray | None
+    damping_map: np.ndarray  # M^-1 R_a^T (n, k_a)
+    pressures: Any  # PressureRates or None
+
+    @classmethod
+    def of(cls, forces: GapForces, m_inv: np.ndarray, b: np.ndarray, size: int,
+           pressures: Any = None, pressure_rows: np.ndarray | None = None,
+           pressure_gap0: np.ndarray | None = None, lift_rows: np.ndarray | None = None,
+           lift0: np.ndarray | None = None, lift_y: np.ndarray | None = None
+           ) -> StateRates | None:
+        """The rates of ``forces`` (mechanical part) with M^-1 ``m_inv`` and drive ``b``; with
+        pressure states, their :class:`~podsim.models.pressures.PressureRates`, the gap rows
+        (gain included) and trim gaps of their cushions, the rows their lift acts on, their
+        lift at y = 0 and dF/dy. None when the forces hold laws this kernel does not (see the
+        class docstring)."""
+        if forces.laws is not None or forces.chains is not None or forces.skids is not None:
+            return None
+        n = m_inv.shape[0]
+        tb, ar = forces.tables, forces.arrays
+        rows_t = tb.rows if tb is not None else np.zeros((0, n))
+        rows_a = ar.rows if ar is not None else np.zeros((0, n))
+        drag = forces.drag_map if ar is not None else np.zeros((0, n))
+        force_map = m_inv @ np.vstack([rows_t, rows_a, -drag]).T
+        linear = np.zeros((n, size))
+        linear[:, :n] = -m_inv @ forces.k_rest
+        linear[:, n:2 * n] = -m_inv @ forces.damping
+        const = m_inv @ forces.base
+        p_rows = np.zeros((0, n)) if pressure_rows is None else pressure_rows
+        p_gap0 = np.zeros(0) if pressure_gap0 is None else pressure_gap0
+        if pressures is not None:
+            assert lift_rows is not None and lift0 is not None and lift_y is not None
+            const = const + m_inv @ (lift0 @ lift_rows)
+            linear[:, 2 * n:] = m_inv @ lift_rows.T @ lift_y
+        gap0 = np.concatenate([tb.gap0 if tb is not None else [],
+                               ar.gap0 if ar is not None else [], p_gap0])
+        vts = ar.vt if ar is not None else np.zeros(0)
+        common = float(vts[0]) if vts.size and np.all(vts == vts[0]) else None
+        return cls(n, size, np.hstack([linear, force_map, const[:, None], (m_inv @ b)[:, None]]),
+                   np.vstack([rows_t, rows_a, p_rows]), gap0,
+                   (rows_t.shape[0], rows_a.shape[0]), force_map,
+                   np.vstack([rows_t, rows_a, rows_a]), tb,
+                   _lookup(tb) if tb is not None else (),
+                   np.ascontiguousarray(tb.coef.T) if tb is not None else np.zeros((0, 4)),
+                   float(tb.top.min()) if tb is not None else np.inf, ar, common,
+                   forces.eds_speed, forces.eds_c0, m_inv @ rows_a.T, pressures)
+
+    def _table(self, g: np.ndarray, slope: bool) -> tuple[np.ndarray, np.ndarray | None]:
+        """The tabulated cushions' lift at gaps ``g`` and, when ``slope``, dF/dgap."""
+        tb = self.tables
+        assert tb is not None
+        if g.max() > self.top and (g > tb.top).any():
+            j = int(np.argmax(g - tb.top))
+            raise SolverError(f"a cushion of pad '{tb.pad[j]}' opens to {g.max():.4g} m, "
+                              f"beyond the tabulated {tb.top[j]:.4g} m: the pod lifts off")
+        gc = np.maximum(g, CLAMP)
+        x = np.log(gc)
+        if self.lookup:
+            start, inv, first = self.lookup
+            i = ((x - start) * inv).astype(np.intp)
+            i = np.minimum(i + first if first is not None else i, tb.last)
+        else:
+            i = np.minimum(np.searchsorted(tb.knots, x + tb.shift, side="right") - 1, tb.last)
+        dx = x - tb.raw_knots[i]
+        c = self.coef[i]
+        c0, c1, c2 = c[:, 0], c[:, 1], c[:, 2]
+        force = ((c0 * dx + c1) * dx + c2) * dx + c[:, 3]
+        if not slope:
+            return force, None
+        return force, np.where(g > CLAMP, ((3.0 * c0 * dx + 2.0 * c1) * dx + c2) / gc, 0.0)
+
+    def _speed_factors(self, v: float) -> tuple[Any, Any, Any]:
+        """(v^2, v v_t, 1) / (v^2 + v_t^2) of the arrays at the speed they see (floats when
+        their transition speeds agree)."""
+        ar = self.arrays
+        assert ar is not None
+        s = v if self.eds_speed is None else self.eds_speed
+        if self.vt is not None:
+            den = s * s + self.vt * self.vt
+            return s * s / den, s * self.vt / den, 1.0 / den
+        den = s * s + ar.vt2
+        return s * s / den, s * ar.vt / den, 1.0 / den
+
+    def _damping_change(self, amp: np.ndarray, v: float) -> np.ndarray:
+        """c(gap, v) - c0 of the arrays whose damping follows gap and speed:
+        F_inf e^(-2 k y) v_t (v_t^2 - v^2) / (v^2 + v_t^2)^2."""
+        ar = self.arrays
+        assert ar is not None and self.eds_c0 is not None
+        s = v if self.eds_speed is None else self.eds_speed
+        _, _, inv = self._speed_factors(v)
+        return np.asarray(amp * (ar.vt * (ar.vt2 - s * s) * inv * inv) - self.eds_c0)
+
+    def __call__(self, x: np.ndarray, a: float, v: float) -> np.ndarray:
+        """x' at state ``x``, input acceleration ``a`` [m/s^2] and speed ``v`` [m/s]."""
+        return self.rates(x, a, v)[0]
+
+    def rates(self, x: np.ndarray, a: float, v: float) -> tuple[np.ndarray, float]:
+        """(x', the smallest gap of every gap element [m]) at ``x``, ``a`` and ``v``."""
+        n = self.n
+        qd = x[n:2 * n]
+        gap = self.gap0 + self.gap_rows @ x[:n]
+        kt, ka = self.counts
+        parts = [x]
+        if kt:
+            parts.append(self._table(gap[:kt], False)[0])
+        if ka:
+            ar = self.arrays
+            assert ar is not None
+            amp = ar.f_inf * np.exp(ar.minus_two_k * np.maximum(gap[kt:kt + ka], CLAMP))
+            lift, drag, _ = self._speed_factors(v)
+            parts += [amp * lift, amp * drag]
+        parts.append(np.array([1.0, a]))
+        acc = self.matrix @ np.concatenate(parts)
+        if self.eds_c0 is not None:
+            assert self.arrays is not None
+            acc -= self.damping_map @ (self._damping_change(amp, v) * (self.arrays.rows @ qd))
+        if self.pressures is None:
+            return np.concatenate([qd, acc]), float(gap.min())
+        rates = self.pressures(x[2 * n:], gap[kt + ka:], self.gap_rows[kt + ka:] @ qd)
+        return np.concatenate([qd, acc, rates]), float(gap.min())
+
+    def mechanical_jacobian(self, x: np.ndarray, v: float) -> tuple[np.ndarray, np.ndarray]:
+        """(d q''/d q, d q''/d q') at state ``x`` and speed ``v`` (:meth:`GapForces.jacobian`
+        times M^-1)."""
+        n = self.n
+        q, qd = x[:n], x[n:2 * n]
+        gap = self.gap0 + self.gap_rows @ q
+        kt, ka = self.counts
+        slopes = []
+        if kt:
+            slope = self._table(gap[:kt], True)[1]
+            assert slope is not None
+            slopes.append(slope)
+        amp = None
+        if ka:
+            ar = self.arrays
+            assert ar is not None
+            ga = gap[kt:kt + ka]
+            amp = ar.f_inf * np.exp(ar.minus_two_k * np.maximum(ga, CLAMP))
+            lift, drag, _ = self._speed_factors(v)
+            live = np.where(ga > CLAMP, ar.minus_two_k * amp, 0.0)
+            slopes += [live * lift, live * drag]
+        dq = self.matrix[:, :n] + (self.slope_map * np.concatenate(slopes)) @ self.slope_rows \
+            if slopes else self.matrix[:, :n].copy()
+        dv = self.matrix[:, n:2 * n].copy()
+        if self.eds_c0 is not None:
+            ar = self.arrays
+            assert ar is not None and amp is not None
+            dc = self._damping_change(amp, v)
+            slope_c = np.where(gap[kt:kt + ka] > CLAMP, ar.minus_two_k * (dc + self.eds_c0),
+                               0.0)
+            dq += (self.damping_map * (-slope_c * (ar.rows @ qd))) @ ar.rows
+            dv -= (self.damping_map * dc) @ ar.rows
+        return dq, dv
+
+
+def _lookup(tb: _Tables) -> tuple[Any, ...]:
+    """(x_0, 1 / h, index of the first interval or None when all are 0) per tabulated cushion,
+    when every pad's knots are uniform to 1e-9 of h; () otherwise (the intervals are then
+    searched)."""
+    starts, inv, first = [], [], []
+    offset = 0
+    pads: dict[str, tuple[float, float, int]] = {}
+    for k, pad in enumerate(tb.pad):
+        if pad not in pads:
+            last = int(tb.last[k])
+            x = tb.raw_knots[offset:last + 2]
+            h = np.diff(x)
+            if np.abs(h - h.mean()).max() > 1e-9 * h.mean():
+                return ()
+            pads[pad] = (float(x[0]), 1.0 / float(h.mean()), offset)
+            offset = last + 2
+        x0, ih, off = pads[pad]
+        starts.append(x0)
+        inv.append(ih)
+        first.append(off)
+    one = len(pads) == 1
+    return (starts[0] if one else np.array(starts), inv[0] if one else np.array(inv),
+            None if not any(first) else np.array(first, dtype=np.intp))

@@ -22,13 +22,15 @@ realises the same K(s) in shifted coordinates; a test compares the two).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
 from podsim.assembly.elements import CushionElement
-from podsim.forces.gas import Ambient
+from podsim.core.constants import GAMMA_AIR, R_AIR
+from podsim.forces.gas import Ambient, critical_pressure_ratio
 from podsim.forces.plenum import PlenumCushion
 
 
@@ -112,6 +114,12 @@ class CushionPressures:
             out[:, idx, 1] = dpc / ps
         return out.reshape(pb.shape[0], -1)
 
+    @cached_property
+    def kernel(self) -> PressureRates:
+        """The rates of one state with every constant of every cushion as an array
+        (:class:`PressureRates`: the time solver's inner loop)."""
+        return PressureRates.of(self)
+
     def state_jacobian(self, y: np.ndarray, gap: np.ndarray, gap_rate: np.ndarray
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(dy'/dy (2k x 2k, block diagonal), dy'/dh (2k x k), dy'/dh' (2k x k)) at one state
@@ -156,3 +164,69 @@ class CushionPressures:
             a_yr[s, j] = -w[0] / e[0] / self.supply[j]
             f_y[j, s] = a * self.supply[j]
         return a_yy, a_yh, a_yr, f_y
+
+
+#: psi(x)^2 = PSI2 x^(2/gamma) (1 - x^((gamma - 1)/gamma)) (:func:`podsim.forces.gas.flow_function`)
+_PSI2 = 2.0 * GAMMA_AIR / (GAMMA_AIR - 1.0)
+#: The choking pressure ratio x* (psi is held at psi(x*) below it)
+_CRITICAL = critical_pressure_ratio(GAMMA_AIR)
+
+
+@dataclass(frozen=True)
+class PressureRates:
+    """y' of the pressure states at one state, all cushions in one pass.
+
+    The same lumped-volume rates as :meth:`PlenumCushion.pressure_rates` (two-way inlet and
+    slot, the edge leak shut at h <= 0), with each cushion's conductances, volumes and areas
+    as arrays, so that one call is a fixed number of NumPy operations on the 3 k restrictions
+    whatever the laws (a test compares it with the law on random states). Per restriction
+    from pressure p_1 to p_2: ``m = sign(p_1 - p_2) K p_up psi(p_down / p_up)``, psi the
+    isentropic flow function held at its choked value below the critical ratio.
+    """
+
+    supply: np.ndarray  # p_s (k,)
+    p0: np.ndarray  # trim (p_b0, p_c0) (k, 2)
+    ambient: float  # p_a
+    conductance: np.ndarray  # (3, k): inlet and slot C A / sqrt(R T); edge C L / sqrt(R T)
+    body: np.ndarray  # R T / V_b
+    plate: np.ndarray  # A_p
+    depth: np.ndarray  # cavity depth
+    rt: float  # R T
+
+    @classmethod
+    def of(cls, states: CushionPressures) -> PressureRates:
+        """The arrays of ``states``' cushions."""
+        amb = states.ambient
+        srt = math.sqrt(R_AIR * amb.temperature)
+        laws = states.laws
+        cond = np.array([[law.inlet_discharge * law.inlet_area / srt for law in laws],
+                         [law.lateral_discharge * law.lateral_area / srt for law in laws],
+                         [law.edge_discharge * law.perimeter / srt for law in laws]])
+        rt = R_AIR * amb.temperature
+        return cls(np.asarray(states.supply, dtype=float), np.asarray(states.p0, dtype=float),
+                   float(amb.pressure), cond,
+                   np.array([rt / law.body_volume for law in laws]),
+                   np.array([law.plate_area for law in laws]),
+                   np.array([law.cavity_depth for law in laws]), rt)
+
+    def __call__(self, y: np.ndarray, gap: np.ndarray, gap_rate: np.ndarray) -> np.ndarray:
+        """y' (2 k,) at states ``y`` (2 k,), gaps [m] and gap rates [m/s] (k,)."""
+        ps = self.supply
+        p = self.p0 + y.reshape(-1, 2) * ps[:, None]
+        pb, pc = p[:, 0], p[:, 1]
+        h = np.maximum(gap, 0.0)
+        first = np.concatenate([ps, pb, pc])
+        second = np.concatenate([pb, pc, np.full_like(pc, self.ambient)])
+        up = np.maximum(first, second)
+        lnx = np.log(np.maximum(np.minimum(first, second) / up, _CRITICAL))
+        bracket = np.exp((2.0 / GAMMA_AIR) * lnx) * -np.expm1(((GAMMA_AIR - 1.0) / GAMMA_AIR)
+                                                               * lnx)
+        flow = up * np.sqrt(_PSI2 * np.maximum(bracket, 0.0))
+        flow = np.where(first >= second, flow, -flow).reshape(3, -1) * self.conductance
+        k = ps.size
+        m_l, m_e = flow[1], np.maximum(flow[2] * h, 0.0)
+        out = np.empty((k, 2))
+        out[:, 0] = self.body * (flow[0] - m_l) / ps
+        out[:, 1] = (self.rt * (m_l - m_e) - pc * self.plate * np.where(gap > 0.0, gap_rate, 0.0)) \
+            / (self.plate * (self.depth + h) * ps)
+        return out.reshape(-1)
