@@ -22,8 +22,8 @@ trim (q = 0 at v0) the **linear time-varying (LTV) model** is
   the drive and the geometric stiffness stay those of the trim (the arrays' preload changes
   with speed, and its geometric stiffness with it; that change is left out).
 
-It runs on the ODE path (:class:`podsim.analysis.timeresponse.OdeSolver`, LSODA with the
-exact Jacobian A(t) of the state) and gives the labelled dataset of a maneuver run
+It runs on LSODA (:class:`podsim.analysis.lsoda.LsodaSolver`, with the exact Jacobian A(t)
+of the state) and gives the labelled dataset of a maneuver run
 (:func:`podsim.analysis.timeresponse.dataset`), its EDS forces and accelerations those of the
 LTV model (the ``quasi_static`` and ``dynamic`` parts stay those of the fixed model). A gap
 at :data:`~podsim.models.nonlinear.TOUCHDOWN_GAP` ends the run (a terminal event), like a
@@ -43,8 +43,11 @@ from typing import Any
 
 import numpy as np
 
+from podsim.analysis.lsoda import LsodaSolver
 from podsim.analysis.maneuvers import DEFAULT, Profile, constant, scurve
-from podsim.analysis.timeresponse import OdeSolver, dataset, default_dt
+from podsim.analysis.simulation import output_times
+from podsim.analysis.simulation import simulate_nonlinear as run_nonlinear
+from podsim.analysis.timeresponse import Solver, dataset
 from podsim.core.errors import ArgumentError, Problem
 from podsim.core.kinds import ElementKind
 from podsim.core.results import Result, note, quantity
@@ -55,9 +58,9 @@ from podsim.models.nonlinear_rhs import SpeedCurve
 from podsim.models.views import build
 
 #: The solver of the long comparison runs: LSODA at rtol 1e-7 (the states' absolute
-#: tolerance 1e-12: displacements ~1e-4 m, pressure states ~1e-2). A 69 s run of the
-#: reference pod then takes tens of seconds; the maneuver runs' default (rtol 1e-9) ~3x more.
-LONG_RUN = OdeSolver(name="lsoda", method="LSODA", rtol=1e-7, atol=1e-12)
+#: tolerance 1e-12: displacements ~1e-4 m, pressure states ~1e-2), through ODEPACK's driver
+#: (:mod:`podsim.analysis.lsoda`); the maneuver runs' default (rtol 1e-9) takes ~3x the steps.
+LONG_RUN = LsodaSolver(rtol=1e-7, atol=1e-12)
 
 
 @dataclass(frozen=True)
@@ -231,7 +234,7 @@ class VaryingSystem:
 
 def simulate_varying(eq: Equilibrium, profile: Profile, *, start_speed: float | None = None,
                      t_end: float | None = None, dt: float | None = None,
-                     solver: OdeSolver = LONG_RUN, x0: np.ndarray | None = None,
+                     solver: Solver = LONG_RUN, x0: np.ndarray | None = None,
                      cushions: str = "dynamic") -> Any:
     """The LTV model's response to ``profile`` (see the module docstring).
 
@@ -248,8 +251,9 @@ def simulate_varying(eq: Equilibrium, profile: Profile, *, start_speed: float | 
         End of the run [s]; default 1.5 T.
     dt : float, optional
         Output step [s]; default :func:`~podsim.analysis.timeresponse.default_dt`.
-    solver : OdeSolver
-        Default :data:`LONG_RUN`.
+    solver : Solver
+        An ODE solver of :mod:`podsim.analysis.timeresponse`'s protocol; default
+        :data:`LONG_RUN`.
     x0 : ndarray, optional
         Initial state [q, q', y].
     cushions : {"dynamic", "quasi-static"}
@@ -272,11 +276,10 @@ def simulate_varying(eq: Equilibrium, profile: Profile, *, start_speed: float | 
                            float(nonlinear.trim_speed if start_speed is None else start_speed))
     if not (math.isfinite(system.start_speed) and system.start_speed >= 0.0):
         raise ArgumentError(Problem("start_speed", start_speed, "must be a speed >= 0 m/s"))
-    times = _times(model, profile, t_end, dt)
+    times, step = output_times(model, profile, t_end, dt)
     start = system.rest() if x0 is None else np.asarray(x0, dtype=float)
     states, info = solver.solve(system, profile, times, start)
-    ds = dataset(model, profile, times, states, {"t_end_s": float(times[-1]),
-                                                 "dt_s": float(times[1] - times[0]),
+    ds = dataset(model, profile, times, states, {"t_end_s": float(times[-1]), "dt_s": step,
                                                  "nonlinear": False, **solver.describe()})
     _varying_outputs(ds, system, times, states)
     ds.attrs["speed_model"] = "ltv"
@@ -285,18 +288,6 @@ def simulate_varying(eq: Equilibrium, profile: Profile, *, start_speed: float | 
         ds.attrs["touchdown_time_s"] = info["touchdown_time_s"]
         ds.attrs["touchdown_element"] = info["touchdown_element"]
     return ds
-
-
-def _times(model: LinearModel, profile: Profile, t_end: float | None,
-           dt: float | None) -> np.ndarray:
-    t_end = 1.5 * profile.duration if t_end is None else float(t_end)
-    dt = default_dt(model) if dt is None else float(dt)
-    if not (math.isfinite(t_end) and t_end > 0.0):
-        raise ArgumentError(Problem("t_end", t_end, "must be a finite time > 0 s"))
-    if not (math.isfinite(dt) and 0.0 < dt <= t_end):
-        raise ArgumentError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
-    steps = round(t_end / dt)
-    return np.linspace(0.0, steps * dt, steps + 1)
 
 
 def _varying_outputs(ds: Any, system: VaryingSystem, times: np.ndarray,
@@ -319,10 +310,10 @@ def _varying_outputs(ds: Any, system: VaryingSystem, times: np.ndarray,
 
 
 def simulate_nonlinear(model: NonlinearModel, profile: Profile, t_end: float,
-                       dt: float, solver: OdeSolver = LONG_RUN,
+                       dt: float, solver: LsodaSolver = LONG_RUN,
                        x0: np.ndarray | None = None) -> Any:
-    """A nonlinear run on a given ODE solver (:func:`podsim.analysis.timeresponse.simulate`
-    takes a solver by name, with the maneuver runs' tolerances).
+    """A nonlinear run at the long runs' tolerances
+    (:func:`podsim.analysis.simulation.simulate_nonlinear` on :data:`LONG_RUN`).
 
     Parameters
     ----------
@@ -330,7 +321,7 @@ def simulate_nonlinear(model: NonlinearModel, profile: Profile, t_end: float,
     profile : Profile
     t_end, dt : float
         End of the run and output step [s].
-    solver : OdeSolver
+    solver : LsodaSolver
         Default :data:`LONG_RUN`.
     x0 : ndarray, optional
         Initial state [q, q', y]; default the trim (zeros).
@@ -345,17 +336,7 @@ def simulate_nonlinear(model: NonlinearModel, profile: Profile, t_end: float,
     ArgumentError
         For a bad end time or step.
     """
-    from podsim.models.nonlinear import NonlinearSystem
-
-    times = _times(model.linear, profile, t_end, dt)
-    start = np.zeros(model.state_size) if x0 is None else np.asarray(x0, dtype=float)
-    states, info = solver.solve(NonlinearSystem(model, profile), profile, times, start)
-    ds = dataset(model, profile, times, states, {"t_end_s": float(times[-1]), "dt_s": dt,
-                                                 "nonlinear": True, **solver.describe()})
-    if "touchdown_time_s" in info:
-        ds.attrs["touchdown_time_s"] = info["touchdown_time_s"]
-        ds.attrs["touchdown_element"] = info["touchdown_element"]
-    return ds
+    return run_nonlinear(model, profile, t_end, dt, solver, x0)
 
 
 #: The models of the comparison: fixed-stiffness linear, LTV, nonlinear with the arrays held
@@ -522,7 +503,7 @@ def compare_speed_models(eq: Equilibrium, liftoff_speed: float, *,
                          profiles: tuple[str, ...] = ("constant", "scurve"),
                          maneuvers: tuple[str, ...] = ("braking", "accelerating"),
                          models: tuple[str, ...] = SPEED_MODELS,
-                         solver: OdeSolver = LONG_RUN) -> SpeedComparison:
+                         solver: LsodaSolver = LONG_RUN) -> SpeedComparison:
     """Fixed against speed-varying EDS stiffness, damping and forces over long maneuvers.
 
     **Braking** runs from the cruise trim at v0 with a(t) of mean ``mean_accel`` for
@@ -551,7 +532,7 @@ def compare_speed_models(eq: Equilibrium, liftoff_speed: float, *,
         Output step [s].
     profiles, maneuvers, models : tuple of str
         Which to run.
-    solver : OdeSolver
+    solver : LsodaSolver
         For the LTV and nonlinear runs.
 
     Returns

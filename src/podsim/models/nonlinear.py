@@ -369,7 +369,8 @@ class NonlinearSystem:
     _event_rows: np.ndarray = field(init=False, repr=False)
     _event_gap0: np.ndarray = field(init=False, repr=False)
     _event_gain: np.ndarray = field(init=False, repr=False)
-    #: (gap rows of the pressurised cushions, M^-1 df/dy), with pressure states
+    #: (gap rows of the pressurised cushions (gain in), their trim gaps, M^-1 df/dy), with
+    #: pressure states
     _tangent: tuple[np.ndarray, ...] = field(init=False, repr=False, default=())
     #: x' of one state with M^-1 folded in; None: the general evaluation (skids, chains,
     #: untabulated laws)
@@ -393,15 +394,13 @@ class NonlinearSystem:
         if p is not None:  # the gap rows of the pressurised cushions and M^-1 df/dy
             cols = p.columns
             gain = np.array([lin.elements[int(i)].gap_gain for i in cols])
-            f_y = p.tangent(np.array([lin.elements[int(i)].gap for i in cols]))[3]
-            set_(self, "_tangent", (lin.rows[cols] * gain[:, None],
-                                    m_inv @ lin.rows[cols].T @ f_y))
+            rows = lin.rows[cols] * gain[:, None]
+            gap0 = np.array([lin.elements[int(i)].gap for i in cols], dtype=float)
+            set_(self, "_tangent", (rows, gap0, m_inv @ lin.rows[cols].T @ p.lift_slope))
             assert self.model._forces_dynamic is not None
             set_(self, "_rates", StateRates.of(
                 self.model._forces_dynamic, m_inv, lin.b, self.model.state_size, p.kernel,
-                lin.rows[cols] * gain[:, None],
-                np.array([lin.elements[int(i)].gap for i in cols], dtype=float),
-                lin.rows[cols], p.lift(np.zeros((1, p.size)))[0], f_y))
+                rows, gap0, lin.rows[cols], p.lift(np.zeros((1, p.size)))[0], p.lift_slope))
         else:
             set_(self, "_rates", StateRates.of(self.model.forces, m_inv, lin.b,
                                                self.model.state_size))
@@ -463,17 +462,21 @@ class NonlinearSystem:
 
     def _pressure_jacobian(self, x: np.ndarray, out: np.ndarray) -> None:
         """The pressure states' blocks of the Jacobian, in place: M^-1 df/dy and the volume
-        dynamics' own slopes at the state."""
+        dynamics' own slopes at the state (:meth:`PressureRates.jacobian`)."""
         model = self.model
         assert model.pressures is not None
         n = model.linear.size
-        q, v, y = x[:n], x[n:2 * n], x[2 * n:]
-        rows, f_y = self._tangent
-        gap = model.gaps(q)[0, model._pressure_gaps()]
-        a_yy, a_yh, a_yr = model.pressures.state_jacobian(y, gap, rows @ v)
+        rows, gap0, f_y = self._tangent
+        blocks, a_ch, a_cr = model.pressures.kernel.jacobian(
+            x[2 * n:], gap0 + rows @ x[:n], rows @ x[n:2 * n])
+        k = blocks.shape[0]
         out[n:2 * n, 2 * n:] = f_y
-        out[2 * n:, :n], out[2 * n:, n:2 * n] = a_yh @ rows, a_yr @ rows
-        out[2 * n:, 2 * n:] = a_yy
+        body = 2 * n + 2 * np.arange(k)
+        for r in (0, 1):
+            for c in (0, 1):
+                out[body + r, body + c] = blocks[:, r, c]
+        out[body + 1, :n] = a_ch[:, None] * rows
+        out[body + 1, n:2 * n] = a_cr[:, None] * rows
 
     def closest(self, x: np.ndarray) -> str:
         """Name of the gap element with the smallest gap in state ``x``."""

@@ -612,8 +612,8 @@ class StateRates:
         assert ar is not None
         s = v if self.eds_speed is None else self.eds_speed
         if self.vt is not None:
-            den = s * s + self.vt * self.vt
-            return s * s / den, s * self.vt / den, 1.0 / den
+            one = s * s + self.vt * self.vt
+            return s * s / one, s * self.vt / one, 1.0 / one
         den = s * s + ar.vt2
         return s * s / den, s * ar.vt / den, 1.0 / den
 

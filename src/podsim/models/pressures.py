@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -115,6 +116,17 @@ class CushionPressures:
         return out.reshape(pb.shape[0], -1)
 
     @cached_property
+    def lift_slope(self) -> np.ndarray:
+        """dF/dy (k x 2k): the lift is linear in the pressures, F = (p_b - p_a)(A_b - A_p)
+        + (p_c - p_a) A_p with p = p0 + y p_s."""
+        k = len(self.names)
+        out = np.zeros((k, 2 * k))
+        for j, law in enumerate(self.laws):
+            out[j, 2 * j] = (law.footprint_area - law.plate_area) * self.supply[j]
+            out[j, 2 * j + 1] = law.plate_area * self.supply[j]
+        return out
+
+    @cached_property
     def kernel(self) -> PressureRates:
         """The rates of one state with every constant of every cushion as an array
         (:class:`PressureRates`: the time solver's inner loop)."""
@@ -149,22 +161,6 @@ class CushionPressures:
             out[:, k, 1] = (pc - self.p0[k, 1]) / self.supply[k]
         return out.reshape(gap2.shape[0], -1)
 
-    def tangent(self, gaps: np.ndarray) -> tuple[np.ndarray, ...]:
-        """The linearisation at the trim: (dy'/dy (2k x 2k), dy'/dh (2k x k), dy'/dh'
-        (2k x k), dF/dy (k x 2k)), from the law's own E, G, g_h, w and a."""
-        k = len(self.names)
-        a_yy, a_yh, a_yr, f_y = (np.zeros((2 * k, 2 * k)), np.zeros((2 * k, k)),
-                                 np.zeros((2 * k, k)), np.zeros((k, 2 * k)))
-        for j, law in enumerate(self.laws):
-            sol = law._solve(np.array([self.supply[j]]), np.array([gaps[j]]), self.ambient)
-            e, w, a = law._matrices(sol, self.ambient)
-            s = slice(2 * j, 2 * j + 2)
-            a_yy[s, s] = sol.jac[0] / e[0][:, None]
-            a_yh[s, j] = sol.g_h[0] / e[0] / self.supply[j]
-            a_yr[s, j] = -w[0] / e[0] / self.supply[j]
-            f_y[j, s] = a * self.supply[j]
-        return a_yy, a_yh, a_yr, f_y
-
 
 #: psi(x)^2 = PSI2 x^(2/gamma) (1 - x^((gamma - 1)/gamma)) (:func:`podsim.forces.gas.flow_function`)
 _PSI2 = 2.0 * GAMMA_AIR / (GAMMA_AIR - 1.0)
@@ -174,23 +170,29 @@ _CRITICAL = critical_pressure_ratio(GAMMA_AIR)
 
 @dataclass(frozen=True)
 class PressureRates:
-    """y' of the pressure states at one state, all cushions in one pass.
+    """y' of the pressure states at one state, all cushions in one pass, and its Jacobian.
 
     The same lumped-volume rates as :meth:`PlenumCushion.pressure_rates` (two-way inlet and
-    slot, the edge leak shut at h <= 0), with each cushion's conductances, volumes and areas
-    as arrays, so that one call is a fixed number of NumPy operations on the 3 k restrictions
-    whatever the laws (a test compares it with the law on random states). Per restriction
-    from pressure p_1 to p_2: ``m = sign(p_1 - p_2) K p_up psi(p_down / p_up)``, psi the
-    isentropic flow function held at its choked value below the critical ratio.
+    slot, the edge leak shut at h <= 0) and the same slopes as
+    :meth:`PlenumCushion.pressure_jacobian`, with each cushion's conductances, volumes and
+    areas as arrays, so that one call is a fixed number of NumPy operations on the 3 k
+    restrictions whatever the laws (a test compares both with the law on random states).
+    Per restriction from pressure p_1 to p_2: ``m = sign(p_1 - p_2) K p_up psi(p_down /
+    p_up)``, psi the isentropic flow function held at its choked value below the critical
+    ratio; in the states y = dp / p_s::
+
+        y_b' = (R T / V_b p_s) (m_in - m_l)
+        y_c' = [(R T / A_p p_s) (m_l - m_e) - (p_c / p_s) h'] / (d_c + h)
     """
 
     supply: np.ndarray  # p_s (k,)
     p0: np.ndarray  # trim (p_b0, p_c0) (k, 2)
-    ambient: float  # p_a
-    conductance: np.ndarray  # (3, k): inlet and slot C A / sqrt(R T); edge C L / sqrt(R T)
-    body: np.ndarray  # R T / V_b
+    ambient: np.ndarray  # p_a, one per cushion
+    conductance: np.ndarray  # (3 k,): inlet and slot C A / sqrt(R T), edge C L / sqrt(R T)
+    body: np.ndarray  # R T / (V_b p_s)
+    cavity: np.ndarray  # R T / (A_p p_s)
     plate: np.ndarray  # A_p
-    depth: np.ndarray  # cavity depth
+    depth: np.ndarray  # cavity depth d_c
     rt: float  # R T
 
     @classmethod
@@ -198,35 +200,87 @@ class PressureRates:
         """The arrays of ``states``' cushions."""
         amb = states.ambient
         srt = math.sqrt(R_AIR * amb.temperature)
-        laws = states.laws
-        cond = np.array([[law.inlet_discharge * law.inlet_area / srt for law in laws],
-                         [law.lateral_discharge * law.lateral_area / srt for law in laws],
-                         [law.edge_discharge * law.perimeter / srt for law in laws]])
         rt = R_AIR * amb.temperature
-        return cls(np.asarray(states.supply, dtype=float), np.asarray(states.p0, dtype=float),
-                   float(amb.pressure), cond,
-                   np.array([rt / law.body_volume for law in laws]),
-                   np.array([law.plate_area for law in laws]),
-                   np.array([law.cavity_depth for law in laws]), rt)
+        laws = states.laws
+        ps = np.asarray(states.supply, dtype=float)
+        cond = np.concatenate([[law.inlet_discharge * law.inlet_area / srt for law in laws],
+                               [law.lateral_discharge * law.lateral_area / srt for law in laws],
+                               [law.edge_discharge * law.perimeter / srt for law in laws]])
+        plate = np.array([law.plate_area for law in laws])
+        return cls(ps, np.asarray(states.p0, dtype=float), np.full(ps.size, amb.pressure), cond,
+                   rt / (np.array([law.body_volume for law in laws]) * ps), rt / (plate * ps),
+                   plate, np.array([law.cavity_depth for law in laws]), rt)
+
+    def _flows(self, y: np.ndarray, gap: np.ndarray, slopes: bool) -> tuple[Any, ...]:
+        """(p_b, p_c, signed flows (3 k; the edge per metre of gap), h = max(gap, 0), and
+        with ``slopes`` the signed flows' slopes in their first and second pressure)."""
+        ps = self.supply
+        pb = self.p0[:, 0] + y[0::2] * ps
+        pc = self.p0[:, 1] + y[1::2] * ps
+        first = np.concatenate((ps, pb, pc))
+        second = np.concatenate((pb, pc, self.ambient))
+        up = np.maximum(first, second)
+        ratio = np.minimum(first, second) / up
+        lnx = np.log(np.maximum(ratio, _CRITICAL))
+        lead = np.exp((2.0 / GAMMA_AIR) * lnx)
+        psi = np.sqrt(np.maximum(lead * np.expm1(((GAMMA_AIR - 1.0) / GAMMA_AIR) * lnx)
+                                 * -_PSI2, 0.0))
+        forward = first >= second
+        flow = np.where(forward, up * psi, -up * psi) * self.conductance
+        h = np.maximum(gap, 0.0)
+        if not slopes:
+            return pb, pc, flow, h
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x1g = np.exp(lnx / GAMMA_AIR)
+            num = x1g * (2.0 * x1g / np.maximum(ratio, _CRITICAL) - (GAMMA_AIR + 1.0)) \
+                / (GAMMA_AIR - 1.0)
+            dpsi = np.where(ratio < _CRITICAL, 0.0, np.where(psi > 0.0, num / psi, -np.inf))
+            d_up = self.conductance * (psi - ratio * dpsi)
+            d_down = self.conductance * dpsi
+        d_up = np.where(np.isfinite(d_up), d_up, 0.0)
+        d_down = np.where(np.isfinite(d_down), d_down, 0.0)
+        return (pb, pc, flow, h, np.where(forward, d_up, -d_down),
+                np.where(forward, d_down, -d_up))
 
     def __call__(self, y: np.ndarray, gap: np.ndarray, gap_rate: np.ndarray) -> np.ndarray:
         """y' (2 k,) at states ``y`` (2 k,), gaps [m] and gap rates [m/s] (k,)."""
+        k = self.supply.size
+        _, _, flow, h = self._flows(y, gap, False)
+        m_l = flow[k:2 * k]
+        out = np.empty(2 * k)
+        out[0::2] = self.body * (flow[:k] - m_l)
+        out[1::2] = (self.cavity * (m_l - np.maximum(flow[2 * k:] * h, 0.0))
+                     - (self.p0[:, 1] / self.supply + y[1::2])
+                     * np.where(gap > 0.0, gap_rate, 0.0)) / (self.depth + h)
+        return out
+
+    def jacobian(self, y: np.ndarray, gap: np.ndarray, gap_rate: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(dy'/dy as (k, 2, 2) blocks, dy_c'/dh (k,), dy_c'/dh' (k,)) at one state: the
+        slopes of :meth:`PlenumCushion.pressure_jacobian` (an infinite slope, where an
+        orifice's two pressures are equal, taken as zero), in the scaled states."""
+        k = self.supply.size
         ps = self.supply
-        p = self.p0 + y.reshape(-1, 2) * ps[:, None]
-        pb, pc = p[:, 0], p[:, 1]
-        h = np.maximum(gap, 0.0)
-        first = np.concatenate([ps, pb, pc])
-        second = np.concatenate([pb, pc, np.full_like(pc, self.ambient)])
-        up = np.maximum(first, second)
-        lnx = np.log(np.maximum(np.minimum(first, second) / up, _CRITICAL))
-        bracket = np.exp((2.0 / GAMMA_AIR) * lnx) * -np.expm1(((GAMMA_AIR - 1.0) / GAMMA_AIR)
-                                                               * lnx)
-        flow = up * np.sqrt(_PSI2 * np.maximum(bracket, 0.0))
-        flow = np.where(first >= second, flow, -flow).reshape(3, -1) * self.conductance
-        k = ps.size
-        m_l, m_e = flow[1], np.maximum(flow[2] * h, 0.0)
-        out = np.empty((k, 2))
-        out[:, 0] = self.body * (flow[0] - m_l) / ps
-        out[:, 1] = (self.rt * (m_l - m_e) - pc * self.plate * np.where(gap > 0.0, gap_rate, 0.0)) \
-            / (self.plate * (self.depth + h) * ps)
-        return out.reshape(-1)
+        _, pc, flow, h, d_first, d_second = self._flows(y, gap, True)
+        open_ = gap > 0.0
+        rate = np.where(open_, gap_rate, 0.0)
+        m_l = flow[k:2 * k]
+        m_e = np.maximum(flow[2 * k:] * h, 0.0)
+        d_first = d_first.copy()
+        d_second = d_second.copy()
+        d_first[2 * k:] *= h  # the edge's conductance is per metre of gap
+        d_second[2 * k:] *= h
+        v_c = self.plate * (self.depth + h)
+        dpc = (self.rt * (m_l - m_e) - pc * self.plate * rate) / v_c
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dme_dh = np.where(open_ & (h > 0.0), m_e / h, 0.0)
+        # dp'/dp of the law; y = dp / p_s scales both sides alike, so the block is the same
+        blocks = np.empty((k, 2, 2))
+        blocks[:, 0, 0] = self.body * ps * (d_second[:k] - d_first[k:2 * k])
+        blocks[:, 0, 1] = -self.body * ps * d_second[k:2 * k]
+        blocks[:, 1, 0] = self.rt * d_first[k:2 * k] / v_c
+        blocks[:, 1, 1] = (self.rt * (d_second[k:2 * k] - d_first[2 * k:])
+                           - self.plate * rate) / v_c
+        a_ch = np.where(open_, (-self.rt * dme_dh - dpc * self.plate) / v_c, 0.0) / ps
+        a_cr = np.where(open_, -pc * self.plate / v_c, 0.0) / ps
+        return blocks, a_ch, a_cr
