@@ -1,7 +1,11 @@
 """(c) The nonlinear path: ``podsim.simulate`` on the quasi-static nonlinear model of
 ``industrial-pod-v1`` (rigid pads; ``build_nonlinear(..., cushions="quasi-static")``)
-(7-DOF, cushion and EDS force laws kept, LSODA) against a plain ``solve_ivp`` whose
-right-hand side is written here, in straightforward Python, from the same force laws.
+(7-DOF, cushion and EDS force laws kept) against a plain ``solve_ivp`` whose right-hand side
+is written here, in straightforward Python, from the same force laws. podsim runs the same
+LSODA (ODEPACK) through its compiled driver (``odeint``: Python only for the right-hand side
+and the Jacobian), with a one-state right-hand side that folds M^-1 into every map and its
+exact Jacobian, the touchdown checked at every call and located by a solve_ivp event
+(:mod:`podsim.analysis.lsoda`); its time includes the whole labelled dataset.
 
 The plain right-hand side (:class:`PlainRHS`): gaps ``gap0 + J q`` from the linear view's
 rows; each pad's cushion lift from a cubic spline in log(gap) of the cushion law
@@ -10,9 +14,10 @@ gap, what podsim itself tabulates, since the plenum law costs milliseconds a cal
 array's lift and drag from ``podsim.forces.inductrack.evaluate`` at v0 + Delta v(t); the
 force changes from the trim on ``K_rest``, ``C``, ``M`` and ``b`` of the model; the drag
 change on the module's surge freedom less the drive's take-up (its shares read from the
-model). The Jacobian given to both solvers is the linear view's state matrix, as podsim
-gives it. Both sides are restarted at the profile's knots and run at podsim's LSODA
-tolerances (rtol 1e-9, atol 1e-15); Radau at the same tolerances is a second baseline.
+model). The Jacobian given to the plain solvers is the linear view's constant state matrix
+(podsim gives its exact, state-dependent one). Both sides are restarted at the profile's
+knots and run at podsim's LSODA tolerances (rtol 1e-9, atol 1e-15); Radau at the same
+tolerances is a second baseline.
 
 Accuracy: both against a reference from the plain right-hand side at rtol 1e-12 (LSODA),
 as :func:`lti.rel_error` measures it (per DOF unit, relative to the peak).
@@ -165,7 +170,7 @@ def rows(quick: bool) -> list[Row]:
             got[method] = Side(f"solve_ivp {method}, Python RHS, rtol {RTOL:g}", w, c,
                                rel_error(q, ref, units))
         case = f"nonlinear 7-DOF {profile.name}, {t_end:g} s at {dt * 1e3:g} ms"
-        cand = Side("podsim.simulate (nonlinear, LSODA)", w_pod, c_pod,
+        cand = Side("podsim.simulate (nonlinear, LSODA via odeint)", w_pod, c_pod,
                     rel_error(q_pod, ref, units),
                     {"touchdown_time_s": float(ds.attrs.get("touchdown_time_s", np.nan))})
         acc = (f"max |q - q_ref| / peak per DOF unit; q_ref: the plain RHS, LSODA rtol "

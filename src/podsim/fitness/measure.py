@@ -352,7 +352,8 @@ class SpeedSweep(Result):
     modes: list[str] = field(metadata=note("the mode it belongs to at each"))
 
 
-def speed_sweep(design: Design, points: int = SWEEP_POINTS) -> SpeedSweep:
+def speed_sweep(design: Design, points: int = SWEEP_POINTS,
+                equilibrium: Equilibrium | None = None) -> SpeedSweep:
     """The smallest modal damping ratio of the 7-DOF view from lift-off to cruise speed.
 
     Parameters
@@ -361,6 +362,9 @@ def speed_sweep(design: Design, points: int = SWEEP_POINTS) -> SpeedSweep:
         The explicit design; its operating speed is the cruise speed.
     points : int
         Speeds of the sweep.
+    equilibrium : Equilibrium, optional
+        The design's trim when the caller has it: the sweep's last point (the cruise speed
+        itself, the same solve) is not solved again.
 
     Returns
     -------
@@ -371,8 +375,9 @@ def speed_sweep(design: Design, points: int = SWEEP_POINTS) -> SpeedSweep:
     if lift is None:
         return SpeedSweep(None, [], [], [])
     speeds, zetas, where = [], [], []
-    for v in sweep_speeds(lift, design.operating.speed, points):
-        eq = _at_speed(design, v)
+    cruise = design.operating.speed
+    for v in sweep_speeds(lift, cruise, points):
+        eq = equilibrium if equilibrium is not None and v == cruise else _at_speed(design, v)
         if eq is None:  # just above a bisected lift-off the trim may still fail
             continue
         zeta, mode = smallest_damping(eq)

@@ -1,5 +1,6 @@
-"""Measure a design for the verdict: the trim, the damping sweep over speed and the nonlinear
-maneuvers (in worker processes when ``jobs`` > 1), then judge.
+"""Measure a design for the verdict: the trim, the damping sweep over speed, the nonlinear
+maneuvers and the cruise over a rough guideway (with ``jobs`` > 1 all of them in one pool of
+worker processes, the sweep and the guideway run beside the maneuvers), then judge.
 
 The maneuvers are the study's defaults: accelerating and braking x cruise, constant, linear
 and S-curve at 0.5 g mean over 10 s, simulated to 15 s, from rest at the trim, on the
@@ -105,6 +106,22 @@ def run_maneuver(design: Design, profile: Profile, t_end: float) -> ManeuverGaps
                                                         points=cabin_points(design)))
 
 
+def _sweep(design: Design) -> SpeedSweep:
+    """The damping sweep of ``design`` with its trim (a worker's task)."""
+    from podsim.equilibrium import solve
+
+    return speed_sweep(design, equilibrium=solve(design))
+
+
+def _guideway(design: Design) -> GuidewayRun:
+    """The cruise of ``design`` over :data:`~podsim.fitness.measure.GUIDEWAY` (a worker's
+    task)."""
+    from podsim.analysis.ride import guideway_run
+    from podsim.equilibrium import solve
+
+    return guideway_run(solve(design), GUIDEWAY)
+
+
 def run_maneuvers(design: Design, profiles: Sequence[Profile], t_end: float = DEFAULT.t_end,
                   jobs: int = 1, done: Callable[[int, str], None] | None = None
                   ) -> list[ManeuverGaps]:
@@ -208,9 +225,13 @@ def measure(design: Design, *, equilibrium: Equilibrium | None = None,
     step(1, "trim and figures of merit")
     eq = equilibrium if equilibrium is not None else solve(design)
     values = static_values(eq)
+    pending = sum([sweep is None, guideway is None and ride, gaps is None and bool(todo)])
+    if jobs > 1 and pending > 1:
+        sweep, gaps, guideway = _in_pool(design, todo, t_end, jobs, step, sweep, gaps,
+                                         guideway, ride)
     step(2, "modal damping from lift-off to cruise")
     if sweep is None:
-        sweep = speed_sweep(design)
+        sweep = speed_sweep(design, equilibrium=eq)
     values += damping_values(sweep)
     if gaps is None:
         gaps = [] if not todo else run_maneuvers(design, todo, t_end, jobs,
@@ -224,6 +245,30 @@ def measure(design: Design, *, equilibrium: Equilibrium | None = None,
         guideway = guideway_run(eq, GUIDEWAY)
     values += guideway_values(guideway, guideway_limits)
     return Measurement(design.name, values, list(gaps), sweep)
+
+
+def _in_pool(design: Design, todo: Sequence[Profile], t_end: float, jobs: int,
+             step: Callable[..., None], sweep: SpeedSweep | None,
+             gaps: Sequence[ManeuverGaps] | None, guideway: GuidewayRun | None, ride: bool
+             ) -> tuple[SpeedSweep | None, list[ManeuverGaps] | None, GuidewayRun | None]:
+    """The sweep, the maneuvers and the guideway run that are still to do, in ``jobs``
+    worker processes at once (the sweep first: it is the longest task); each is what it is
+    when run alone (every process builds the same model from the same design)."""
+    import multiprocessing
+
+    runs = list(todo) if gaps is None else []
+    width = min(jobs, sum([sweep is None, guideway is None and ride]) + len(runs))
+    with ProcessPoolExecutor(width, multiprocessing.get_context("spawn")) as pool:
+        f_sweep = pool.submit(_sweep, design) if sweep is None else None
+        f_runs = [pool.submit(run_maneuver, design, p, t_end) for p in runs]
+        f_ride = pool.submit(_guideway, design) if guideway is None and ride else None
+        for i, (p, fut) in enumerate(zip(runs, f_runs, strict=True)):
+            fut.result()
+            step(3 + i, "nonlinear maneuvers", f"{p.name} ({i + 1}/{len(runs)})")
+        out_runs = [fut.result() for fut in f_runs] if gaps is None else list(gaps)
+        out_sweep = f_sweep.result() if f_sweep is not None else sweep
+        out_ride = f_ride.result() if f_ride is not None else guideway
+    return out_sweep, out_runs, out_ride
 
 
 def verdict_of(measured: Measurement, criteria: Criteria,

@@ -383,7 +383,7 @@ class NonlinearSystem:
         set_(self, "_m_inv", m_inv)
         set_(self, "_b", m_inv @ lin.b)
         set_(self, "_speed", SpeedCurve.of(self.profile))
-        index = self.model.gap_index
+        index = index_all = self.model.gap_index
         if self.model.skids:  # only a magnet array reaching the track stops the run
             index = [i for i in index if lin.elements[i].kind.is_magnet]
         set_(self, "_event_rows", lin.rows[index].T.copy())
@@ -391,6 +391,7 @@ class NonlinearSystem:
         set_(self, "_event_gain", np.array([lin.elements[i].gap_gain for i in index],
                                            dtype=float))
         p = self.model.pressures
+        f0, d0 = self.model._f0[0, index_all], self.model._drag0[0]
         if p is not None:  # the gap rows of the pressurised cushions and M^-1 df/dy
             cols = p.columns
             gain = np.array([lin.elements[int(i)].gap_gain for i in cols])
@@ -399,11 +400,12 @@ class NonlinearSystem:
             set_(self, "_tangent", (rows, gap0, m_inv @ lin.rows[cols].T @ p.lift_slope))
             assert self.model._forces_dynamic is not None
             set_(self, "_rates", StateRates.of(
-                self.model._forces_dynamic, m_inv, lin.b, self.model.state_size, p.kernel,
-                rows, gap0, lin.rows[cols], p.lift(np.zeros((1, p.size)))[0], p.lift_slope))
+                self.model._forces_dynamic, m_inv, lin.b, self.model.state_size, f0, d0,
+                p.kernel, rows, gap0, lin.rows[cols],
+                p.lift(np.zeros((1, p.size)))[0] - self.model._f0[0, cols], p.lift_slope))
         else:
             set_(self, "_rates", StateRates.of(self.model.forces, m_inv, lin.b,
-                                               self.model.state_size))
+                                               self.model.state_size, f0, d0))
 
     def speed(self, t: float) -> float:
         """v(t) = v(0) + Delta v(t) [m/s]."""

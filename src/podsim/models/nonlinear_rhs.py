@@ -510,9 +510,10 @@ class StateRates:
         q'' = c + A_q q + A_v q' + A_y y + W [F_t(g_t), F_a(g_a, v), D_a(g_a, v)] + M^-1 b a
         g = g0 + R q,   W = M^-1 [R_t^T, R_a^T, -P^T]
 
-    c = M^-1 (base + R_p^T F_p(0)) holds the trim forces, A_q = -M^-1 K_rest, A_v = -M^-1 C,
-    A_y = M^-1 R_p^T dF_p/dy (the lift is linear in the pressures); one matrix [A | W | c |
-    M^-1 b] times [x, F, 1, a] gives q''. The tabulated cushions' knots are uniform in log
+    with the forces as changes from their trim values (the trim is a rest point to the last
+    bit), c = M^-1 R_p^T (F_p(y = 0) - F_p0) the pressures' trim residual, A_q = -M^-1 K_rest,
+    A_v = -M^-1 C, A_y = M^-1 R_p^T dF_p/dy (the lift is linear in the pressures); one matrix
+    [A | W | c | M^-1 b] times [x, F - F0, 1, a] gives q''. The tabulated cushions' knots are uniform in log
     gap (:func:`podsim.models.nonlinear._table` tabulates on a geometric grid), so a
     cushion's interval is ``floor((ln g - x_0) / h)``, no search (off a uniform grid a search
     finds it). The same laws as :meth:`GapForces.internal_force` (a test compares the two on
@@ -528,6 +529,7 @@ class StateRates:
     counts: tuple[int, int]  # k_t, k_a
     slope_map: np.ndarray  # W (n, k_t + 2 k_a)
     slope_rows: np.ndarray  # [R_t; R_a; R_a]: the rows of each entry of W
+    trim: np.ndarray  # [F_t, F_a, D_a] at the trim
     tables: _Tables | None
     lookup: tuple[Any, ...]  # (x_0, 1 / h, first interval) per cushion, or () to search
     coef: np.ndarray  # the joined spline's coefficients, (intervals, 4), highest first
@@ -541,15 +543,16 @@ class StateRates:
 
     @classmethod
     def of(cls, forces: GapForces, m_inv: np.ndarray, b: np.ndarray, size: int,
-           pressures: Any = None, pressure_rows: np.ndarray | None = None,
-           pressure_gap0: np.ndarray | None = None, lift_rows: np.ndarray | None = None,
-           lift0: np.ndarray | None = None, lift_y: np.ndarray | None = None
-           ) -> StateRates | None:
-        """The rates of ``forces`` (mechanical part) with M^-1 ``m_inv`` and drive ``b``; with
+           f0: np.ndarray, d0: np.ndarray, pressures: Any = None,
+           pressure_rows: np.ndarray | None = None, pressure_gap0: np.ndarray | None = None,
+           lift_rows: np.ndarray | None = None, lift_offset: np.ndarray | None = None,
+           lift_y: np.ndarray | None = None) -> StateRates | None:
+        """The rates of ``forces`` (mechanical part) with M^-1 ``m_inv`` and drive ``b``, the
+        gap elements' trim forces ``f0`` (gap order) and the arrays' trim drags ``d0``; with
         pressure states, their :class:`~podsim.models.pressures.PressureRates`, the gap rows
         (gain included) and trim gaps of their cushions, the rows their lift acts on, their
-        lift at y = 0 and dF/dy. None when the forces hold laws this kernel does not (see the
-        class docstring)."""
+        lift at y = 0 less their trim force and dF/dy. None when the forces hold laws this
+        kernel does not (see the class docstring)."""
         if forces.laws is not None or forces.chains is not None or forces.skids is not None:
             return None
         n = m_inv.shape[0]
@@ -561,13 +564,18 @@ class StateRates:
         linear = np.zeros((n, size))
         linear[:, :n] = -m_inv @ forces.k_rest
         linear[:, n:2 * n] = -m_inv @ forces.damping
-        const = m_inv @ forces.base
+        # The forces enter as changes from the trim, so that the trim is a rest point to the
+        # last bit: base = -R^T F0 + P^T D0 is the trim forces' part, left out with them.
+        const = np.zeros(n)
         p_rows = np.zeros((0, n)) if pressure_rows is None else pressure_rows
         p_gap0 = np.zeros(0) if pressure_gap0 is None else pressure_gap0
         if pressures is not None:
-            assert lift_rows is not None and lift0 is not None and lift_y is not None
-            const = const + m_inv @ (lift0 @ lift_rows)
+            assert lift_rows is not None and lift_offset is not None and lift_y is not None
+            const = m_inv @ (lift_offset @ lift_rows)
             linear[:, 2 * n:] = m_inv @ lift_rows.T @ lift_y
+        trim = np.concatenate([f0[tb.pos] if tb is not None else [],
+                               f0[ar.pos] if ar is not None else [],
+                               d0 if ar is not None else []])
         gap0 = np.concatenate([tb.gap0 if tb is not None else [],
                                ar.gap0 if ar is not None else [], p_gap0])
         vts = ar.vt if ar is not None else np.zeros(0)
@@ -575,7 +583,7 @@ class StateRates:
         return cls(n, size, np.hstack([linear, force_map, const[:, None], (m_inv @ b)[:, None]]),
                    np.vstack([rows_t, rows_a, p_rows]), gap0,
                    (rows_t.shape[0], rows_a.shape[0]), force_map,
-                   np.vstack([rows_t, rows_a, rows_a]), tb,
+                   np.vstack([rows_t, rows_a, rows_a]), trim, tb,
                    _lookup(tb) if tb is not None else (),
                    np.ascontiguousarray(tb.coef.T) if tb is not None else np.zeros((0, 4)),
                    float(tb.top.min()) if tb is not None else np.inf, ar, common,
@@ -636,7 +644,7 @@ class StateRates:
         qd = x[n:2 * n]
         gap = self.gap0 + self.gap_rows @ x[:n]
         kt, ka = self.counts
-        parts = [x]
+        parts = []
         if kt:
             parts.append(self._table(gap[:kt], False)[0])
         if ka:
@@ -645,8 +653,9 @@ class StateRates:
             amp = ar.f_inf * np.exp(ar.minus_two_k * np.maximum(gap[kt:kt + ka], CLAMP))
             lift, drag, _ = self._speed_factors(v)
             parts += [amp * lift, amp * drag]
-        parts.append(np.array([1.0, a]))
-        acc = self.matrix @ np.concatenate(parts)
+        forces = (np.concatenate(parts) if len(parts) > 1 else parts[0] if parts
+                  else np.zeros(0)) - self.trim
+        acc = self.matrix @ np.concatenate((x, forces, (1.0, a)))
         if self.eds_c0 is not None:
             assert self.arrays is not None
             acc -= self.damping_map @ (self._damping_change(amp, v) * (self.arrays.rows @ qd))
