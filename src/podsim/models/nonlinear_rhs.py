@@ -513,12 +513,12 @@ class StateRates:
     with the forces as changes from their trim values (the trim is a rest point to the last
     bit), c = M^-1 R_p^T (F_p(y = 0) - F_p0) the pressures' trim residual, A_q = -M^-1 K_rest,
     A_v = -M^-1 C, A_y = M^-1 R_p^T dF_p/dy (the lift is linear in the pressures); one matrix
-    [A | W | c | M^-1 b] times [x, F - F0, 1, a] gives q''. The tabulated cushions' knots are uniform in log
-    gap (:func:`podsim.models.nonlinear._table` tabulates on a geometric grid), so a
-    cushion's interval is ``floor((ln g - x_0) / h)``, no search (off a uniform grid a search
-    finds it). The same laws as :meth:`GapForces.internal_force` (a test compares the two on
-    random states); models with untabulated laws, magnet chains or skids use
-    :class:`GapForces` itself (:meth:`of` returns None).
+    [A | W | c | M^-1 b] times [x, F - F0, 1, a] gives q''. The tabulated cushions' knots
+    are uniform in log gap (:func:`podsim.models.nonlinear._table` tabulates on a geometric
+    grid), so a cushion's interval is ``floor((ln g - x_0) / h)``, no search (off a uniform
+    grid a search finds it). The same laws as :meth:`GapForces.internal_force` (a test
+    compares the two on random states); models with untabulated laws, magnet chains or skids
+    use :class:`GapForces` itself (:meth:`of` returns None).
     """
 
     n: int
