@@ -81,7 +81,7 @@ class _Plan:
 
     model: LinearModel
     propagator: Propagator
-    maps: list[np.ndarray]
+    maps: np.ndarray
     feed: np.ndarray
     rows: dict[str, slice]
     gap0: np.ndarray
@@ -114,7 +114,7 @@ def _plan(model: LinearModel, wanted: Sequence[str], traces: bool) -> _Plan:
     feed = np.concatenate([d for _, _, d in parts])
     ss = StateSpace.from_model(model)
     prop = Propagator.of(ss.A, ss.B)
-    return _Plan(model, prop, prop.output_maps(c_all), feed, rows, out.gap0)
+    return _Plan(model, prop, prop.output_map(c_all), feed, rows, out.gap0)
 
 
 def _chunk_size(plan: _Plan, steps: int) -> int:
@@ -130,7 +130,7 @@ def _outputs(plan: _Plan, profiles: list[Profile], times: np.ndarray) -> np.ndar
     prop = plan.propagator
     a_in = np.stack([p.accel(times, side="right") for p in profiles])  # (R, K + 1)
     if prop.states.size:
-        y = prop.outputs(prop.run(h, sample(profiles, times)), plan.maps)
+        y = prop.outputs(prop.solve(h, sample(profiles, times)), plan.maps)
     else:
         y = np.zeros((len(plan.feed), len(profiles), times.size))
     y += plan.feed[:, None, None] * a_in[None]

@@ -21,15 +21,26 @@ products. Here the same recursion is decoupled and evaluated in closed sums:
    The decomposition is checked (A and the identity rebuilt to 1e-10); when the check fails,
    the whole reachable system is one coupled block, which is still exact, only slower.
 4. **Blocked recursion.** For a block, z[k+1] = P z[k] + w[k] with P = e^{T h} and
-   w[k] = G0 a0[k] + G1 s[k]. In windows of :data:`WINDOW` steps the zero-start response is one
-   matrix product with the lower-triangular table of P^(i-j) (every power from expm of
-   T h (i-j), not from repeated products); the window ends are joined by a doubling scan with
-   P^(L 2^j); then each window adds P^(i+1) times the state entering it. That is the same sum
-   z[k] = P^k z0 + sum_j P^(k-1-j) w[j] as the step-by-step recursion, grouped differently, so
-   it is exact to round-off (relative error ~ kappa eps log K).
+   w[k] = G0 a0[k] + G1 s[k]. The K steps are cut into windows of :data:`WINDOW` steps, laid
+   out so that step i of every window (of every mode and run) is one contiguous slab: the
+   zero-start response inside all windows is then :data:`WINDOW` vector steps of the plain
+   recursion; the window ends are joined by a doubling scan with P^(L 2^j); then each window
+   adds P^(i+1) times the state entering it. That is the same sum z[k] = P^k z0 +
+   sum_j P^(k-1-j) w[j] as the step-by-step recursion, grouped differently, with ~3 complex
+   multiply-adds per step and mode. Round-off: a stable recursion (|P| <= 1) adds ~eps of
+   its own size per step and never amplifies it, so the window's part is within ~L eps, the
+   scan's within ~log2(K / L) eps, each power is one exponential (a few eps): ~(L + log K)
+   kappa eps of the response (kappa the eigenvector condition), ~1e-13 here, not the K eps a
+   recursion over all K steps would allow.
 5. **Knots inside a step** (a jump or a slope change off the grid): the step's forced term is
    the exact sum over its straight pieces, sum_i e^{T (h - tau_i1)} (G0(l_i) a_i + G1(l_i) s_i),
    so the grid stays uniform and the result is exact for every piecewise-linear input.
+
+The block states are held in one real array (S, R, K + 1) (:attr:`Propagator.width` rows
+S): a real group's modes, then for each complex block the real parts of its states and then
+the imaginary parts. An output y = Re(M z) is then one real product [Re M, -Im M] @ [Re z;
+Im z] over all blocks at once (:meth:`Propagator.outputs`), with half the flops of the complex
+product and no real part to copy out.
 
 Everything is linear in the input, with no constant added: a negated input gives exactly the
 negated states (IEEE arithmetic is symmetric under negation).
@@ -50,7 +61,8 @@ from podsim.analysis.maneuvers import Profile
 #: Largest eigenvalue condition number (after balancing) run as its own first-order mode; the
 #: modal round-off is ~kappa eps, so 1e4 keeps it below 1e-11 of the response.
 KAPPA_MAX = 1e4
-#: Steps per window of the blocked recursion (a window is one small matrix product).
+#: Steps per window of the blocked recursion (the plain recursion runs inside the windows, all
+#: windows at once, so the round-off stays ~WINDOW eps; see the module docstring).
 WINDOW = 32
 #: A coupled block's drive below this many eps of |y| |b| is round-off (2e-12 relative: the
 #: error of a left vector is ~eps ||A|| / separation, ~300 eps for the presets' rigid modes).
@@ -83,6 +95,16 @@ class Block:
     @property
     def size(self) -> int:
         return int(self.X.shape[1])
+
+    @property
+    def complex(self) -> bool:
+        """Whether the block's states are complex (two real rows each in the layout)."""
+        return self.T is not None or np.iscomplexobj(self.lam)
+
+    @property
+    def width(self) -> int:
+        """Real rows of the block's states in the layout (see the module docstring)."""
+        return 2 * self.size if self.complex else self.size
 
 
 @dataclass(frozen=True)
@@ -161,8 +183,49 @@ class Propagator:
             arr.flags.writeable = False
         return cls(size, states, np.asarray(scale, dtype=float), blocks, betas, method)
 
+    @property
+    def width(self) -> int:
+        """Real rows S of the block states (see the module docstring)."""
+        return sum(blk.width for blk in self.blocks)
+
+    def solve(self, h: float, inputs: Inputs, x0: np.ndarray | None = None) -> np.ndarray:
+        """The block states at every grid time for every input, in the real layout.
+
+        Parameters
+        ----------
+        h : float
+            The uniform step [s].
+        inputs : Inputs
+            R inputs on K steps (:func:`sample`).
+        x0 : numpy.ndarray, optional
+            Initial state (N) shared by every run; default zero.
+
+        Returns
+        -------
+        numpy.ndarray
+            (S, R, K + 1), S = :attr:`width`: per block its real states, or the real parts
+            of its complex states followed by their imaginary parts.
+        """
+        r, k = inputs.start.shape
+        out = np.empty((self.width, r, k + 1))
+        row = 0
+        start = x0 is not None and bool(np.any(x0 != 0.0))
+        for blk, beta in zip(self.blocks, self.betas, strict=True):
+            z0 = None
+            if start and x0 is not None:
+                z0 = np.conj(blk.Y).T @ (x0[self.states] / self.scale)
+            w = _forced(blk, beta, h, inputs)
+            part = out[row:row + blk.width]
+            if blk.T is None:
+                _diagonal(blk.lam, h, w, z0, part)
+            else:
+                _coupled(blk.T, h, w, z0, part)
+            row += blk.width
+        return out
+
     def run(self, h: float, inputs: Inputs, x0: np.ndarray | None = None) -> list[np.ndarray]:
-        """The block states at every grid time for every input.
+        """:meth:`solve` as a one-element list (block states of runs on one decomposition add
+        up element by element before one map back, as :func:`podsim.analysis.track` does).
 
         Parameters
         ----------
@@ -176,45 +239,33 @@ class Propagator:
         Returns
         -------
         list of numpy.ndarray
-            Per block: (p, R, K + 1) for a first-order group, (R, K + 1, p) for a coupled
-            block.
+            ``[solve(h, inputs, x0)]``.
         """
-        out = []
-        for blk, beta in zip(self.blocks, self.betas, strict=True):
-            z0 = None
-            if x0 is not None and np.any(x0 != 0.0):
-                xb = x0[self.states] / self.scale
-                z0 = np.conj(blk.Y).T @ xb
-            w = _forced(blk, beta, h, inputs)
-            if blk.T is None:
-                out.append(_diagonal(blk.lam, h, w, z0))
-            else:
-                out.append(_coupled(blk.T, h, w, z0))
-        return out
+        return [self.solve(h, inputs, x0)]
 
-    def states_of(self, zs: list[np.ndarray]) -> np.ndarray:
-        """The states x (R, K + 1, N) from the block states of :meth:`run`.
+    def states_of(self, zs: np.ndarray | list[np.ndarray]) -> np.ndarray:
+        """The states x (R, K + 1, N) from the block states of :meth:`solve` or :meth:`run`.
 
         Parameters
         ----------
-        zs : list of numpy.ndarray
-            From :meth:`run`.
+        zs : numpy.ndarray or list of numpy.ndarray
+            From :meth:`solve`, or the list from :meth:`run`.
 
         Returns
         -------
         numpy.ndarray
         """
-        if not zs:
-            raise ValueError("no block states")
+        z = _one(zs)
         c = np.zeros((self.states.size, self.size))
         c[np.arange(self.states.size), self.states] = 1.0
-        reached = self.outputs(zs, self.output_maps(c))  # (N_r, R, K + 1)
-        out = np.zeros((reached.shape[1], reached.shape[2], self.size))
-        out[:, :, self.states] = np.moveaxis(reached, 0, -1)
+        reached = self.outputs(z, self.output_map(c), time_major=True)  # (R, K + 1, N_r)
+        out = np.zeros((reached.shape[0], reached.shape[1], self.size))
+        out[:, :, self.states] = reached
         return out
 
-    def output_maps(self, c: np.ndarray) -> list[np.ndarray]:
-        """Per block the map from its states to outputs y = c x (c: O x N), weights folded.
+    def output_map(self, c: np.ndarray) -> np.ndarray:
+        """The real map (O x S) from the block states to outputs y = c x (c: O x N), the
+        blocks' weights folded in: [Re M_k, -Im M_k] per complex block, M_k = weight c X_k.
 
         Parameters
         ----------
@@ -223,45 +274,51 @@ class Propagator:
 
         Returns
         -------
-        list of numpy.ndarray
-            (O x p) per block, complex (or real for a real first-order group).
+        numpy.ndarray
         """
         cr = c[:, self.states] * self.scale[None, :]
-        maps = []
+        parts = []
         for blk in self.blocks:
             m = blk.weight * (cr @ blk.X)
-            maps.append(m.real.copy() if np.isrealobj(blk.lam) else m)
-        return maps
+            parts += [m.real, -m.imag] if blk.complex else [m.real]
+        return np.ascontiguousarray(np.hstack(parts)) if parts \
+            else np.zeros((c.shape[0], 0))
 
-    def outputs(self, zs: list[np.ndarray], maps: list[np.ndarray]) -> np.ndarray:
-        """y = Re(sum over blocks of map_k z_k), laid out (O, R, K + 1).
+    def outputs(self, zs: np.ndarray | list[np.ndarray], m: np.ndarray,
+                time_major: bool = False) -> np.ndarray:
+        """y = m z: one real product for every block, run and time.
 
         Parameters
         ----------
-        zs : list of numpy.ndarray
-            From :meth:`run`.
-        maps : list of numpy.ndarray
-            From :meth:`output_maps`.
+        zs : numpy.ndarray or list of numpy.ndarray
+            From :meth:`solve` (or :meth:`run`).
+        m : numpy.ndarray
+            From :meth:`output_map`.
+        time_major : bool
+            Lay the result out (R, K + 1, O) instead of (O, R, K + 1).
 
         Returns
         -------
         numpy.ndarray
         """
-        total: np.ndarray | None = None
-        for blk, z, m in zip(self.blocks, zs, maps, strict=True):
-            if blk.T is None:
-                p, r, k = z.shape
-                part = m @ z.reshape(p, r * k)
-                shape = (m.shape[0], r, k)
-            else:
-                r, k, p = z.shape
-                part = m @ z.reshape(r * k, p).T
-                shape = (m.shape[0], r, k)
-            part = part.real if np.iscomplexobj(part) else part
-            total = part.reshape(shape) if total is None else total + part.reshape(shape)
-        if total is None:
+        z = _one(zs)
+        s, r, k = z.shape
+        if s == 0:
             raise ValueError("no reachable state: every output is zero")
-        return total
+        if not time_major:
+            return (m @ z.reshape(s, r * k)).reshape(m.shape[0], r, k)
+        out = np.empty((r, k, m.shape[0]))
+        for i in range(r):  # z[:, i].T is a transposed view: BLAS reads it as it is
+            np.matmul(z[:, i].T, m.T, out=out[i])
+        return out
+
+
+def _one(zs: np.ndarray | list[np.ndarray]) -> np.ndarray:
+    if isinstance(zs, np.ndarray):
+        return zs
+    if len(zs) != 1:
+        raise ValueError("expected the one array of block states from Propagator.run")
+    return zs[0]
 
 
 def _drive(blk: Block, b: np.ndarray) -> np.ndarray:
@@ -555,23 +612,16 @@ def _hold(t: np.ndarray | None, lam: np.ndarray, beta: np.ndarray,
 
 
 def _forced(blk: Block, beta: np.ndarray, h: float, inputs: Inputs) -> np.ndarray:
-    """w[k] = G0 a0[k] + G1 s[k] per step, exact on the steps with knots inside; laid out
-    (p, R, K) for a first-order group and (R, K, p) for a coupled block."""
+    """w[k] = G0 a0[k] + G1 s[k] per step, exact on the steps with knots inside; (R, K, p)."""
     _, g0, g1 = _hold(blk.T, blk.lam, beta, np.array([h]))
-    g0, g1 = g0[0], g1[0]
-    first = blk.T is None
-    if first:
-        w = g0[:, None, None] * inputs.start[None] + g1[:, None, None] * inputs.slope[None]
-    else:
-        w = inputs.start[..., None] * g0 + inputs.slope[..., None] * g1
+    w = inputs.start[..., None] * g0[0] + inputs.slope[..., None] * g1[0]
     if inputs.run.size:
         _, pg0, pg1 = _hold(blk.T, blk.lam, beta, inputs.length)
         decay, _, _ = _hold(blk.T, blk.lam, beta, inputs.rest)
         piece = pg0 * inputs.value[:, None] + pg1 * inputs.rate[:, None]  # (n, p)
-        piece = piece * decay if first else np.einsum("nij,nj->ni", decay, piece)
-        steps = np.moveaxis(w, 0, -1) if first else w  # (R, K, p), a view
-        steps[inputs.run, inputs.step] = 0.0
-        np.add.at(steps, (inputs.run, inputs.step), piece)
+        piece = piece * decay if blk.T is None else np.einsum("nij,nj->ni", decay, piece)
+        w[inputs.run, inputs.step] = 0.0
+        np.add.at(w, (inputs.run, inputs.step), piece)
     return w
 
 
@@ -580,69 +630,100 @@ def _windows(k: int) -> int:
     return -(-k // WINDOW)
 
 
-def _diagonal(lam: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None) -> np.ndarray:
-    """z[:, :, k + 1] = e^{lam h} z[:, :, k] + w[:, :, k] for first-order modes; w (p, R, K).
+def _windowed(w: np.ndarray, k: int) -> np.ndarray:
+    """w (..., K, q) into windows (..., L, nb, q): step i of window b at [..., i, b, :],
+    zero past K."""
+    lead, q = w.shape[:-2], w.shape[-1]
+    nb, length = _windows(k), WINDOW
+    buf = np.zeros((*lead, length, nb, q), dtype=w.dtype)
+    view = np.swapaxes(buf, -3, -2)  # (..., nb, L, q)
+    full = k // length
+    view[..., :full, :, :] = w[..., :full * length, :].reshape(*lead, full, length, q)
+    if k > full * length:
+        view[..., full, :k - full * length, :] = w[..., full * length:, :]
+    return buf
+
+
+def _unwindowed(buf: np.ndarray, k: int, out: np.ndarray) -> None:
+    """The inverse of :func:`_windowed` into ``out`` (..., K, q), a view."""
+    length = buf.shape[-3]
+    lead, q = buf.shape[:-3], buf.shape[-1]
+    view = np.swapaxes(buf, -3, -2)
+    full = k // length
+    out[..., :full * length, :].reshape(*lead, full, length, q)[...] = view[..., :full, :, :]
+    if k > full * length:
+        out[..., full * length:, :] = view[..., full, :k - full * length, :]
+
+
+def _diagonal(lam: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None,
+              out: np.ndarray) -> None:
+    """z[:, k + 1] = e^{lam h} z[:, k] + w[:, k] for first-order modes; w (R, K, p), into
+    ``out`` (p or 2p, R, K + 1) in the real layout.
 
     The start enters as part of the first step's drive (z[1] = P z0 + w[0]), so the windows
-    all start from rest."""
-    p, r, k = w.shape
-    nb = _windows(k)
-    length = WINDOW
-    wb = np.zeros((p, r, nb * length), dtype=np.result_type(w, lam))
-    wb[:, :, :k] = w
+    all start from rest. Layout (R, L, nb, p): each of the L vector steps reads and writes
+    contiguous slabs (every window of every run and mode at once)."""
+    r, k, p = w.shape
+    nb, length = _windows(k), WINDOW
+    buf = _windowed(w, k)  # (R, L, nb, p)
     if z0 is not None:
-        wb[:, :, 0] += (np.exp(lam * h) * z0)[:, None]
-    i = np.arange(length)
-    lag = i[:, None] - i[None, :]
-    table = np.exp(lam[:, None, None] * (h * np.maximum(lag, 0))[None]) * (lag >= 0)[None]
-    # local[m, rb, i] = sum_j table[m, i, j] w[m, rb, j]: each window's response from rest.
-    local = (wb.reshape(p, r * nb, length) @ np.swapaxes(table, 1, 2)).reshape(p, r, nb, length)
+        buf[:, 0, 0, :] += np.exp(lam * h) * z0
+    step = np.exp(lam * h)
+    tmp = np.empty_like(buf[:, 0])
+    for i in range(1, length):
+        np.multiply(buf[:, i - 1], step, out=tmp)
+        buf[:, i] += tmp
     # The state leaving each window, s_b = P^L s_{b-1} + (window b's end), by doubling.
-    ends = local[:, :, :, -1].copy()
+    ends = buf[:, -1].copy()  # (R, nb, p)
     d = 1
     while d < nb:
-        ends[:, :, d:] = ends[:, :, d:] + np.exp(lam * (h * length * d))[:, None, None] \
-            * ends[:, :, :-d]
+        ends[:, d:] = ends[:, d:] + np.exp(lam * (h * length * d)) * ends[:, :-d]
         d *= 2
-    grow = np.exp(lam[:, None] * (h * (i + 1))[None])  # P^(i+1), (p, L)
-    local[:, :, 1:] += ends[:, :, :-1, None] * grow[:, None, None, :]
-    out = np.empty((p, r, k + 1), dtype=local.dtype)
-    out[:, :, 0] = 0.0 if z0 is None else z0[:, None]
-    out[:, :, 1:] = local.reshape(p, r, nb * length)[:, :, :k]
-    return out
+    grow = np.exp(lam[None, :] * (h * (np.arange(length) + 1))[:, None])  # P^(i+1), (L, p)
+    for i in range(length):
+        buf[:, i, 1:] += ends[:, :-1] * grow[i]
+    _store(buf, k, z0, out)
 
 
-def _coupled(t: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None) -> np.ndarray:
-    """z[:, k + 1] = e^{T h} z[:, k] + w[:, k] for one coupled block; w (R, K, p).
+def _store(buf: np.ndarray, k: int, z0: np.ndarray | None, out: np.ndarray) -> None:
+    """Windows (R, L, nb, p) of block states into ``out`` (p or 2p, R, K + 1): real parts,
+    then imaginary parts for a complex block; the start at time 0."""
+    p = buf.shape[-1]
+    parts = [buf.real, buf.imag] if np.iscomplexobj(buf) else [buf]
+    first = np.zeros(p, dtype=buf.dtype) if z0 is None else z0
+    for j, part in enumerate(parts):
+        dest = out[j * p:(j + 1) * p]  # (p, R, K + 1)
+        dest[:, :, 0] = (first.real if j == 0 else first.imag)[:, None]
+        _unwindowed(part, k, np.moveaxis(dest[:, :, 1:], 0, -1))
+
+
+def _coupled(t: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None,
+             out: np.ndarray) -> None:
+    """z[:, k + 1] = e^{T h} z[:, k] + w[:, k] for one coupled block; w (R, K, p), into
+    ``out`` (2p, R, K + 1) in the real layout.
 
     As :func:`_diagonal`, with the powers P^j of P = expm(T h) by products (j <= L: a few eps
     each; the doubling scan's P^(L 2^j) by squaring P^L)."""
     r, k, p = w.shape
-    nb = _windows(k)
-    length = WINDOW
-    wb = np.zeros((r, nb * length, p), dtype=complex)
-    wb[:, :k] = w
+    nb, length = _windows(k), WINDOW
+    buf = _windowed(w.astype(complex, copy=False), k)  # (R, L, nb, p)
     powers = np.empty((length + 1, p, p), dtype=complex)  # P^j, j = 0..L
     powers[0] = np.eye(p)
     powers[1] = sla.expm(t * h)
     for j in range(2, length + 1):
         powers[j] = powers[j - 1] @ powers[1]
     if z0 is not None:
-        wb[:, 0] += powers[1] @ z0
-    lag = np.arange(length)[:, None] - np.arange(length)[None, :]
-    table = np.where((lag >= 0)[:, None, :, None],
-                     powers[np.maximum(lag, 0)].transpose(0, 2, 1, 3), 0.0)  # (L, p, L, p)
-    table = table.reshape(length * p, length * p)
-    local = (wb.reshape(r * nb, length * p) @ table.T).reshape(r, nb, length, p)
-    ends = local[:, :, -1, :].copy()
+        buf[:, 0, 0] += powers[1] @ z0
+    step_t = powers[1].T
+    for i in range(1, length):
+        buf[:, i] += buf[:, i - 1] @ step_t
+    ends = buf[:, -1].copy()  # (R, nb, p)
     jump = powers[length]
     d = 1
     while d < nb:
         ends[:, d:] = ends[:, d:] + ends[:, :-d] @ jump.T
         jump = jump @ jump
         d *= 2
-    local[:, 1:] += np.einsum("lij,rbj->rbli", powers[1:], ends[:, :-1])
-    out = np.empty((r, k + 1, p), dtype=complex)
-    out[:, 0] = 0.0 if z0 is None else z0
-    out[:, 1:] = local.reshape(r, nb * length, p)[:, :k]
-    return out
+    for i in range(length):
+        buf[:, i, 1:] += ends[:, :-1] @ powers[i + 1].T
+    _store(buf, k, z0, out)

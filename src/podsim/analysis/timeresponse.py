@@ -123,7 +123,7 @@ class ExactSolver:
             for i0, i1 in _uniform_stretches(times):
                 grid = times[i0:i1 + 1]
                 h = float(grid[-1] - grid[0]) / (i1 - i0)
-                zs = prop.run(h, sample([profile], grid), x)
+                zs = prop.solve(h, sample([profile], grid), x)
                 out[i0:i1 + 1] = prop.states_of(zs)[0]
                 x = out[i1]
         return out, {}
