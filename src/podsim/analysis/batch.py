@@ -118,23 +118,46 @@ def _plan(model: LinearModel, wanted: Sequence[str], traces: bool) -> _Plan:
 
 
 def _chunk_size(plan: _Plan, steps: int) -> int:
-    per_step = 8 * (4 * sum(b.size * (2 if np.iscomplexobj(b.lam) or b.T is not None else 1)
-                            for b in plan.propagator.blocks) + 2 * len(plan.feed))
+    """Runs per chunk: the block states (S), one complex block's windows (its 2p reals) and
+    the outputs (O) with their per-measure temporaries (~2 O), per step and run."""
+    prop = plan.propagator
+    widest = max((b.width for b in prop.blocks), default=0)
+    per_step = 8 * (prop.width + 2 * widest + 3 * len(plan.feed))
     return max(1, int(CHUNK_BYTES // max(per_step * (steps + 1), 1)))
 
 
 def _outputs(plan: _Plan, profiles: list[Profile], times: np.ndarray) -> np.ndarray:
-    """The plan's output rows (O, R, K + 1) of the runs of ``profiles`` (the gaps as changes
-    from the trim gap)."""
+    """The plan's output columns (R, K + 1, O) of the runs of ``profiles`` (the gaps as
+    changes from the trim gap)."""
     h = float(times[-1] - times[0]) / (times.size - 1)
     prop = plan.propagator
     a_in = np.stack([p.accel(times, side="right") for p in profiles])  # (R, K + 1)
     if prop.states.size:
         y = prop.outputs(prop.solve(h, sample(profiles, times)), plan.maps)
     else:
-        y = np.zeros((len(plan.feed), len(profiles), times.size))
-    y += plan.feed[:, None, None] * a_in[None]
+        y = np.zeros((len(profiles), times.size, len(plan.feed)))
+    if np.any(plan.feed):
+        y += a_in[:, :, None] * plan.feed
     return y
+
+
+def _extremes(y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per run and column of y (R, K + 1, O): the largest and smallest value over time and
+    their first steps."""
+    high_at, low_at = np.argmax(y, axis=1), np.argmin(y, axis=1)  # (R, O)
+    high = np.take_along_axis(y, high_at[:, None], axis=1)[:, 0]
+    low = np.take_along_axis(y, low_at[:, None], axis=1)[:, 0]
+    return high, high_at, low, low_at
+
+
+def _peaks(y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """max |y| over time per run and column, and its first step (as argmax of |y|), from
+    the extremes without forming |y|."""
+    high, high_at, low, low_at = _extremes(y)
+    size = np.maximum(high, -low)
+    at = np.where(high > -low, high_at, np.where(-low > high, low_at,
+                                                 np.minimum(high_at, low_at)))
+    return size, at
 
 
 def _evaluate(plan: _Plan, profiles: list[Profile], times: np.ndarray, wanted: Sequence[str],
@@ -144,27 +167,26 @@ def _evaluate(plan: _Plan, profiles: list[Profile], times: np.ndarray, wanted: S
     found: dict[str, np.ndarray] = {}
     rows = plan.rows
     if "peak" in wanted:
-        q = np.abs(y[rows["displacement"]])
-        found["peak"] = q.max(axis=2).T
-        found["peak_time"] = times[np.argmax(q, axis=2)].T
+        found["peak"], at = _peaks(y[:, :, rows["displacement"]])
+        found["peak_time"] = times[at]
     if "acceleration" in wanted:
-        found["peak_acceleration"] = np.abs(y[rows["acceleration"]]).max(axis=2).T
+        found["peak_acceleration"] = _peaks(y[:, :, rows["acceleration"]])[0]
     if "gap" in wanted:
-        gap = y[rows["gap"]] + plan.gap0[:, None, None]
-        at = np.argmin(gap, axis=2)  # (G, R)
-        low = np.take_along_axis(gap, at[:, :, None], axis=2)[:, :, 0]
+        dgap = y[:, :, rows["gap"]]
+        low_at = np.argmin(dgap, axis=1)  # (R, G)
+        low = np.take_along_axis(dgap, low_at[:, None], axis=1)[:, 0] + plan.gap0
         # The trim gap: the first sample, at rest at equilibrium.
-        _gaps(plan, low, at, gap[:, :, 0], times, found)
+        _gaps(plan, low.T, low_at.T, (dgap[:, 0] + plan.gap0).T, times, found)
     if "force" in wanted:
-        found["peak_force"] = np.abs(y[rows["force"]]).max(axis=2).T
+        found["peak_force"] = _peaks(y[:, :, rows["force"]])[0]
     if "settling" in wanted:
-        dyn = np.abs(np.moveaxis(y[rows["dynamic"]], 0, -1))  # (R, K + 1, n)
+        dyn = np.abs(y[:, :, rows["dynamic"]])  # (R, K + 1, n)
         found["dynamic_peak"] = dyn.max(axis=1)
         found["settling_time"], found["settling_cut_off"] = settling_times(
             times, dyn, plan.model.units, FRACTION, FLOOR)
     if traces:
         for name in ("displacement", "acceleration", "gap", "force", "dynamic"):
-            found[f"trace_{name}"] = np.moveaxis(y[rows[name]], 0, -1).copy()
+            found[f"trace_{name}"] = y[:, :, rows[name]].copy()
         found["trace_gap"] += plan.gap0
     return found
 
@@ -230,22 +252,17 @@ def _stats(plan: _Plan, units: list[Profile], times: np.ndarray,
     rows = plan.rows
     got: dict[str, np.ndarray] = {}
     if "peak" in wanted:
-        q = np.abs(y[rows["displacement"]])
-        got["peak"] = q.max(axis=2).T
-        got["peak_step"] = np.argmax(q, axis=2).T
+        got["peak"], got["peak_step"] = _peaks(y[:, :, rows["displacement"]])
     if "acceleration" in wanted:
-        got["peak_acceleration"] = np.abs(y[rows["acceleration"]]).max(axis=2).T
+        got["peak_acceleration"] = _peaks(y[:, :, rows["acceleration"]])[0]
     if "gap" in wanted:
-        dgap = y[rows["gap"]]  # (G, R, K + 1)
-        got["gap_low_step"] = np.argmin(dgap, axis=2)  # (G, R)
-        got["gap_high_step"] = np.argmax(dgap, axis=2)
-        got["gap_low"] = np.take_along_axis(dgap, got["gap_low_step"][:, :, None], axis=2)[..., 0]
-        got["gap_high"] = np.take_along_axis(dgap, got["gap_high_step"][:, :, None],
-                                             axis=2)[..., 0]
+        high, high_at, low, low_at = _extremes(y[:, :, rows["gap"]])  # (R, G)
+        got["gap_low_step"], got["gap_high_step"] = low_at.T, high_at.T  # (G, R)
+        got["gap_low"], got["gap_high"] = low.T, high.T
     if "force" in wanted:
-        got["peak_force"] = np.abs(y[rows["force"]]).max(axis=2).T
+        got["peak_force"] = _peaks(y[:, :, rows["force"]])[0]
     if "settling" in wanted:
-        dyn = np.abs(np.moveaxis(y[rows["dynamic"]], 0, -1))  # (R, K + 1, n)
+        dyn = np.abs(y[:, :, rows["dynamic"]])  # (R, K + 1, n)
         got["dynamic_peak"] = dyn.max(axis=1)
         got["settling_time"], got["settling_cut_off"] = settling_times(
             times, dyn, plan.model.units, FRACTION, FLOOR)

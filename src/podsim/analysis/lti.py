@@ -36,11 +36,12 @@ products. Here the same recursion is decoupled and evaluated in closed sums:
    the exact sum over its straight pieces, sum_i e^{T (h - tau_i1)} (G0(l_i) a_i + G1(l_i) s_i),
    so the grid stays uniform and the result is exact for every piecewise-linear input.
 
-The block states are held in one real array (S, R, K + 1) (:attr:`Propagator.width` rows
-S): a real group's modes, then for each complex block the real parts of its states and then
-the imaginary parts. An output y = Re(M z) is then one real product [Re M, -Im M] @ [Re z;
-Im z] over all blocks at once (:meth:`Propagator.outputs`), with half the flops of the complex
-product and no real part to copy out.
+The block states are held in one real array (R, K + 1, S) (:attr:`Propagator.width`
+columns S): a real group's modes, and each complex state as its (real, imaginary) pair, which
+is the memory of the complex array. An output y = Re(M z) is then one real matrix product over
+all blocks, runs and times at once (:meth:`Propagator.outputs`; the pair (Re m, -Im m) of each
+complex column m), with half the flops of the complex product and no real part to copy out;
+and it comes out time-major, (R, K + 1, O), as a trace is labelled.
 
 Everything is linear in the input, with no constant added: a negated input gives exactly the
 negated states (IEEE arithmetic is symmetric under negation).
@@ -203,29 +204,30 @@ class Propagator:
         Returns
         -------
         numpy.ndarray
-            (S, R, K + 1), S = :attr:`width`: per block its real states, or the real parts
-            of its complex states followed by their imaginary parts.
+            (R, K + 1, S), S = :attr:`width`: per block its real states, or its complex
+            states as (real, imaginary) pairs.
         """
         r, k = inputs.start.shape
-        out = np.empty((self.width, r, k + 1))
-        row = 0
+        out = np.empty((r, k + 1, self.width))
+        windows = _windowed_inputs(inputs)
+        col = 0
         start = x0 is not None and bool(np.any(x0 != 0.0))
         for blk, beta in zip(self.blocks, self.betas, strict=True):
             z0 = None
             if start and x0 is not None:
                 z0 = np.conj(blk.Y).T @ (x0[self.states] / self.scale)
-            w = _forced(blk, beta, h, inputs)
-            part = out[row:row + blk.width]
+            buf = _forced(blk, beta, h, inputs, windows)
             if blk.T is None:
-                _diagonal(blk.lam, h, w, z0, part)
+                _diagonal(blk.lam, h, buf, z0)
             else:
-                _coupled(blk.T, h, w, z0, part)
-            row += blk.width
+                _coupled(blk.T, h, buf, z0)
+            _store(buf, k, z0, out[:, :, col:col + blk.width])
+            col += blk.width
         return out
 
     def run(self, h: float, inputs: Inputs, x0: np.ndarray | None = None) -> list[np.ndarray]:
         """:meth:`solve` as a one-element list (block states of runs on one decomposition add
-        up element by element before one map back, as :func:`podsim.analysis.track` does).
+        up element by element before one map back, as :mod:`podsim.analysis.track` does).
 
         Parameters
         ----------
@@ -258,14 +260,17 @@ class Propagator:
         z = _one(zs)
         c = np.zeros((self.states.size, self.size))
         c[np.arange(self.states.size), self.states] = 1.0
-        reached = self.outputs(z, self.output_map(c), time_major=True)  # (R, K + 1, N_r)
+        reached = self.outputs(z, self.output_map(c))  # (R, K + 1, N_r)
+        if self.states.size == self.size:
+            return reached
         out = np.zeros((reached.shape[0], reached.shape[1], self.size))
         out[:, :, self.states] = reached
         return out
 
     def output_map(self, c: np.ndarray) -> np.ndarray:
         """The real map (O x S) from the block states to outputs y = c x (c: O x N), the
-        blocks' weights folded in: [Re M_k, -Im M_k] per complex block, M_k = weight c X_k.
+        blocks' weights folded in: per complex state the pair (Re m, -Im m) of its column m
+        of M_k = weight c X_k, since Re(m z) = Re m Re z - Im m Im z.
 
         Parameters
         ----------
@@ -280,37 +285,31 @@ class Propagator:
         parts = []
         for blk in self.blocks:
             m = blk.weight * (cr @ blk.X)
-            parts += [m.real, -m.imag] if blk.complex else [m.real]
+            parts.append(np.stack([m.real, -m.imag], axis=-1).reshape(m.shape[0], -1)
+                         if blk.complex else m.real)
         return np.ascontiguousarray(np.hstack(parts)) if parts \
             else np.zeros((c.shape[0], 0))
 
-    def outputs(self, zs: np.ndarray | list[np.ndarray], m: np.ndarray,
-                time_major: bool = False) -> np.ndarray:
-        """y = m z: one real product for every block, run and time.
+    def outputs(self, zs: np.ndarray | list[np.ndarray], m: np.ndarray) -> np.ndarray:
+        """y = m z for every run and time: one real matrix product over all blocks.
 
         Parameters
         ----------
         zs : numpy.ndarray or list of numpy.ndarray
-            From :meth:`solve` (or :meth:`run`).
+            From :meth:`solve` (or :meth:`run`), (R, K + 1, S).
         m : numpy.ndarray
-            From :meth:`output_map`.
-        time_major : bool
-            Lay the result out (R, K + 1, O) instead of (O, R, K + 1).
+            From :meth:`output_map` (O x S).
 
         Returns
         -------
         numpy.ndarray
+            (R, K + 1, O).
         """
         z = _one(zs)
-        s, r, k = z.shape
+        r, k, s = z.shape
         if s == 0:
             raise ValueError("no reachable state: every output is zero")
-        if not time_major:
-            return (m @ z.reshape(s, r * k)).reshape(m.shape[0], r, k)
-        out = np.empty((r, k, m.shape[0]))
-        for i in range(r):  # z[:, i].T is a transposed view: BLAS reads it as it is
-            np.matmul(z[:, i].T, m.T, out=out[i])
-        return out
+        return (z.reshape(r * k, s) @ m.T).reshape(r, k, m.shape[0])
 
 
 def _one(zs: np.ndarray | list[np.ndarray]) -> np.ndarray:
@@ -611,64 +610,66 @@ def _hold(t: np.ndarray | None, lam: np.ndarray, beta: np.ndarray,
     return e[:, :p, :p], e[:, :p, p:2 * p] @ beta, e[:, :p, 2 * p:] @ beta
 
 
-def _forced(blk: Block, beta: np.ndarray, h: float, inputs: Inputs) -> np.ndarray:
-    """w[k] = G0 a0[k] + G1 s[k] per step, exact on the steps with knots inside; (R, K, p)."""
-    _, g0, g1 = _hold(blk.T, blk.lam, beta, np.array([h]))
-    w = inputs.start[..., None] * g0[0] + inputs.slope[..., None] * g1[0]
-    if inputs.run.size:
-        _, pg0, pg1 = _hold(blk.T, blk.lam, beta, inputs.length)
-        decay, _, _ = _hold(blk.T, blk.lam, beta, inputs.rest)
-        piece = pg0 * inputs.value[:, None] + pg1 * inputs.rate[:, None]  # (n, p)
-        piece = piece * decay if blk.T is None else np.einsum("nij,nj->ni", decay, piece)
-        w[inputs.run, inputs.step] = 0.0
-        np.add.at(w, (inputs.run, inputs.step), piece)
-    return w
-
-
 def _windows(k: int) -> int:
     """Windows of :data:`WINDOW` steps that cover k steps."""
     return -(-k // WINDOW)
 
 
-def _windowed(w: np.ndarray, k: int) -> np.ndarray:
-    """w (..., K, q) into windows (..., L, nb, q): step i of window b at [..., i, b, :],
-    zero past K."""
-    lead, q = w.shape[:-2], w.shape[-1]
+def _windowed(x: np.ndarray) -> np.ndarray:
+    """x (R, K, ...) into windows (R, L, nb, ...): step i of window b at [:, i, b], zero past
+    K."""
+    r, k = x.shape[:2]
     nb, length = _windows(k), WINDOW
-    buf = np.zeros((*lead, length, nb, q), dtype=w.dtype)
-    view = np.swapaxes(buf, -3, -2)  # (..., nb, L, q)
+    buf = np.zeros((r, length, nb, *x.shape[2:]), dtype=x.dtype)
+    view = np.swapaxes(buf, 1, 2)  # (R, nb, L, ...)
     full = k // length
-    view[..., :full, :, :] = w[..., :full * length, :].reshape(*lead, full, length, q)
+    view[:, :full] = x[:, :full * length].reshape(r, full, length, *x.shape[2:])
     if k > full * length:
-        view[..., full, :k - full * length, :] = w[..., full * length:, :]
+        view[:, full, :k - full * length] = x[:, full * length:]
     return buf
 
 
-def _unwindowed(buf: np.ndarray, k: int, out: np.ndarray) -> None:
-    """The inverse of :func:`_windowed` into ``out`` (..., K, q), a view."""
-    length = buf.shape[-3]
-    lead, q = buf.shape[:-3], buf.shape[-1]
-    view = np.swapaxes(buf, -3, -2)
-    full = k // length
-    out[..., :full * length, :].reshape(*lead, full, length, q)[...] = view[..., :full, :, :]
-    if k > full * length:
-        out[..., full * length:, :] = view[..., full, :k - full * length, :]
+def _windowed_inputs(inputs: Inputs) -> np.ndarray:
+    """(a0, s) of every step in windows, (R, L, nb, 2)."""
+    return _windowed(np.stack([inputs.start, inputs.slope], axis=-1))
 
 
-def _diagonal(lam: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None,
-              out: np.ndarray) -> None:
-    """z[:, k + 1] = e^{lam h} z[:, k] + w[:, k] for first-order modes; w (R, K, p), into
-    ``out`` (p or 2p, R, K + 1) in the real layout.
+def _forced(blk: Block, beta: np.ndarray, h: float, inputs: Inputs,
+            windows: np.ndarray) -> np.ndarray:
+    """w[k] = G0 a0[k] + G1 s[k] per step, exact on the steps with knots inside, in windows
+    (R, L, nb, p) (:func:`_windowed`): one product of the (a0, s) pairs with (G0, G1), in
+    real arithmetic (the (re, im) pairs of a complex w are its memory)."""
+    _, g0, g1 = _hold(blk.T, blk.lam, beta, np.array([h]))
+    r, length, nb, _ = windows.shape
+    p = blk.size
+    gains = np.stack([g0[0], g1[0]])  # (2, p)
+    if blk.complex:
+        real = np.stack([gains.real, gains.imag], axis=-1).reshape(2, 2 * p)
+        w = (windows.reshape(-1, 2) @ real).view(complex).reshape(r, length, nb, p)
+    else:
+        w = (windows.reshape(-1, 2) @ gains.real).reshape(r, length, nb, p)
+    if inputs.run.size:
+        _, pg0, pg1 = _hold(blk.T, blk.lam, beta, inputs.length)
+        decay, _, _ = _hold(blk.T, blk.lam, beta, inputs.rest)
+        piece = pg0 * inputs.value[:, None] + pg1 * inputs.rate[:, None]  # (n, p)
+        piece = piece * decay if blk.T is None else np.einsum("nij,nj->ni", decay, piece)
+        at = (inputs.run, inputs.step % length, inputs.step // length)
+        w[at] = 0.0
+        np.add.at(w, at, piece)
+    return w
+
+
+def _diagonal(lam: np.ndarray, h: float, buf: np.ndarray, z0: np.ndarray | None) -> None:
+    """z[:, k + 1] = e^{lam h} z[:, k] + w[:, k] for first-order modes, in place on the
+    windows ``buf`` (R, L, nb, p) of w (:func:`_forced`).
 
     The start enters as part of the first step's drive (z[1] = P z0 + w[0]), so the windows
-    all start from rest. Layout (R, L, nb, p): each of the L vector steps reads and writes
-    contiguous slabs (every window of every run and mode at once)."""
-    r, k, p = w.shape
-    nb, length = _windows(k), WINDOW
-    buf = _windowed(w, k)  # (R, L, nb, p)
-    if z0 is not None:
-        buf[:, 0, 0, :] += np.exp(lam * h) * z0
+    all start from rest. Each of the L vector steps reads and writes contiguous slabs (every
+    window of every run and mode at once)."""
+    nb, length = buf.shape[2], buf.shape[1]
     step = np.exp(lam * h)
+    if z0 is not None:
+        buf[:, 0, 0] += step * z0
     tmp = np.empty_like(buf[:, 0])
     for i in range(1, length):
         np.multiply(buf[:, i - 1], step, out=tmp)
@@ -681,32 +682,17 @@ def _diagonal(lam: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None,
         d *= 2
     grow = np.exp(lam[None, :] * (h * (np.arange(length) + 1))[:, None])  # P^(i+1), (L, p)
     for i in range(length):
-        buf[:, i, 1:] += ends[:, :-1] * grow[i]
-    _store(buf, k, z0, out)
+        np.multiply(ends[:, :-1], grow[i], out=tmp[:, 1:])
+        buf[:, i, 1:] += tmp[:, 1:]
 
 
-def _store(buf: np.ndarray, k: int, z0: np.ndarray | None, out: np.ndarray) -> None:
-    """Windows (R, L, nb, p) of block states into ``out`` (p or 2p, R, K + 1): real parts,
-    then imaginary parts for a complex block; the start at time 0."""
-    p = buf.shape[-1]
-    parts = [buf.real, buf.imag] if np.iscomplexobj(buf) else [buf]
-    first = np.zeros(p, dtype=buf.dtype) if z0 is None else z0
-    for j, part in enumerate(parts):
-        dest = out[j * p:(j + 1) * p]  # (p, R, K + 1)
-        dest[:, :, 0] = (first.real if j == 0 else first.imag)[:, None]
-        _unwindowed(part, k, np.moveaxis(dest[:, :, 1:], 0, -1))
-
-
-def _coupled(t: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None,
-             out: np.ndarray) -> None:
-    """z[:, k + 1] = e^{T h} z[:, k] + w[:, k] for one coupled block; w (R, K, p), into
-    ``out`` (2p, R, K + 1) in the real layout.
+def _coupled(t: np.ndarray, h: float, buf: np.ndarray, z0: np.ndarray | None) -> None:
+    """z[:, k + 1] = e^{T h} z[:, k] + w[:, k] for one coupled block, in place on the windows
+    ``buf`` (R, L, nb, p) of w.
 
     As :func:`_diagonal`, with the powers P^j of P = expm(T h) by products (j <= L: a few eps
     each; the doubling scan's P^(L 2^j) by squaring P^L)."""
-    r, k, p = w.shape
-    nb, length = _windows(k), WINDOW
-    buf = _windowed(w.astype(complex, copy=False), k)  # (R, L, nb, p)
+    nb, length, p = buf.shape[2], buf.shape[1], buf.shape[3]
     powers = np.empty((length + 1, p, p), dtype=complex)  # P^j, j = 0..L
     powers[0] = np.eye(p)
     powers[1] = sla.expm(t * h)
@@ -714,9 +700,8 @@ def _coupled(t: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None,
         powers[j] = powers[j - 1] @ powers[1]
     if z0 is not None:
         buf[:, 0, 0] += powers[1] @ z0
-    step_t = powers[1].T
     for i in range(1, length):
-        buf[:, i] += buf[:, i - 1] @ step_t
+        buf[:, i] += buf[:, i - 1] @ powers[1].T
     ends = buf[:, -1].copy()  # (R, nb, p)
     jump = powers[length]
     d = 1
@@ -726,4 +711,17 @@ def _coupled(t: np.ndarray, h: float, w: np.ndarray, z0: np.ndarray | None,
         d *= 2
     for i in range(length):
         buf[:, i, 1:] += ends[:, :-1] @ powers[i + 1].T
-    _store(buf, k, z0, out)
+
+
+def _store(buf: np.ndarray, k: int, z0: np.ndarray | None, out: np.ndarray) -> None:
+    """Windows (R, L, nb, p) of block states into ``out`` (R, K + 1, p or 2p), a view: the
+    start at time 0, then every step; a complex state as its (real, imaginary) pair."""
+    r, length = buf.shape[:2]
+    flat = buf.view(float) if np.iscomplexobj(buf) else buf  # (R, L, nb, width)
+    first = np.zeros(buf.shape[-1], dtype=buf.dtype) if z0 is None else z0
+    out[:, 0] = np.atleast_1d(first).view(float) if np.iscomplexobj(buf) else first
+    view = np.swapaxes(flat, 1, 2)  # (R, nb, L, width)
+    full = k // length
+    out[:, 1:1 + full * length].reshape(r, full, length, -1)[...] = view[:, :full]
+    if k > full * length:
+        out[:, 1 + full * length:] = view[:, full, :k - full * length]
