@@ -127,37 +127,45 @@ def _chunk_size(plan: _Plan, steps: int) -> int:
 
 
 def _outputs(plan: _Plan, profiles: list[Profile], times: np.ndarray) -> np.ndarray:
-    """The plan's output columns (R, K + 1, O) of the runs of ``profiles`` (the gaps as
-    changes from the trim gap)."""
+    """The plan's output rows (O, R, K + 1) of the runs of ``profiles`` (the gaps as changes
+    from the trim gap): each output's trace contiguous, for the reductions over time."""
     h = float(times[-1] - times[0]) / (times.size - 1)
     prop = plan.propagator
-    a_in = np.stack([p.accel(times, side="right") for p in profiles])  # (R, K + 1)
     if prop.states.size:
-        y = prop.outputs(prop.solve(h, sample(profiles, times)), plan.maps)
+        y = prop.outputs(prop.solve(h, sample(profiles, times)), plan.maps, time_major=False)
     else:
-        y = np.zeros((len(profiles), times.size, len(plan.feed)))
-    if np.any(plan.feed):
-        y += a_in[:, :, None] * plan.feed
+        y = np.zeros((len(plan.feed), len(profiles), times.size))
+    fed = np.flatnonzero(plan.feed)
+    if fed.size:
+        a_in = np.stack([p.accel(times, side="right") for p in profiles])  # (R, K + 1)
+        for lo, hi in _spans(fed):
+            y[lo:hi] += plan.feed[lo:hi, None, None] * a_in
     return y
 
 
+def _spans(index: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of consecutive values in the sorted ``index`` as (first, last + 1)."""
+    cuts = np.flatnonzero(np.diff(index) != 1) + 1
+    return [(int(part[0]), int(part[-1]) + 1) for part in np.split(index, cuts)]
+
+
 def _extremes(y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Per run and column of y (R, K + 1, O): the largest and smallest value over time and
+    """Per output and run of y (O, R, K + 1): the largest and smallest value over time and
     their first steps."""
-    high_at, low_at = np.argmax(y, axis=1), np.argmin(y, axis=1)  # (R, O)
-    high = np.take_along_axis(y, high_at[:, None], axis=1)[:, 0]
-    low = np.take_along_axis(y, low_at[:, None], axis=1)[:, 0]
+    high_at, low_at = np.argmax(y, axis=2), np.argmin(y, axis=2)  # (O, R)
+    high = np.take_along_axis(y, high_at[:, :, None], axis=2)[:, :, 0]
+    low = np.take_along_axis(y, low_at[:, :, None], axis=2)[:, :, 0]
     return high, high_at, low, low_at
 
 
 def _peaks(y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """max |y| over time per run and column, and its first step (as argmax of |y|), from
-    the extremes without forming |y|."""
+    """max |y| over time per run and output (R, O), and its first step (as argmax of |y|
+    gives it), from the extremes without forming |y|."""
     high, high_at, low, low_at = _extremes(y)
     size = np.maximum(high, -low)
     at = np.where(high > -low, high_at, np.where(-low > high, low_at,
                                                  np.minimum(high_at, low_at)))
-    return size, at
+    return size.T, at.T
 
 
 def _evaluate(plan: _Plan, profiles: list[Profile], times: np.ndarray, wanted: Sequence[str],
@@ -167,26 +175,26 @@ def _evaluate(plan: _Plan, profiles: list[Profile], times: np.ndarray, wanted: S
     found: dict[str, np.ndarray] = {}
     rows = plan.rows
     if "peak" in wanted:
-        found["peak"], at = _peaks(y[:, :, rows["displacement"]])
+        found["peak"], at = _peaks(y[rows["displacement"]])
         found["peak_time"] = times[at]
     if "acceleration" in wanted:
-        found["peak_acceleration"] = _peaks(y[:, :, rows["acceleration"]])[0]
+        found["peak_acceleration"] = _peaks(y[rows["acceleration"]])[0]
     if "gap" in wanted:
-        dgap = y[:, :, rows["gap"]]
-        low_at = np.argmin(dgap, axis=1)  # (R, G)
-        low = np.take_along_axis(dgap, low_at[:, None], axis=1)[:, 0] + plan.gap0
+        dgap = y[rows["gap"]]
+        at = np.argmin(dgap, axis=2)  # (G, R)
+        low = np.take_along_axis(dgap, at[:, :, None], axis=2)[:, :, 0] + plan.gap0[:, None]
         # The trim gap: the first sample, at rest at equilibrium.
-        _gaps(plan, low.T, low_at.T, (dgap[:, 0] + plan.gap0).T, times, found)
+        _gaps(plan, low, at, dgap[:, :, 0] + plan.gap0[:, None], times, found)
     if "force" in wanted:
-        found["peak_force"] = _peaks(y[:, :, rows["force"]])[0]
+        found["peak_force"] = _peaks(y[rows["force"]])[0]
     if "settling" in wanted:
-        dyn = np.abs(y[:, :, rows["dynamic"]])  # (R, K + 1, n)
+        dyn = np.abs(np.moveaxis(y[rows["dynamic"]], 0, -1))  # (R, K + 1, n)
         found["dynamic_peak"] = dyn.max(axis=1)
         found["settling_time"], found["settling_cut_off"] = settling_times(
             times, dyn, plan.model.units, FRACTION, FLOOR)
     if traces:
         for name in ("displacement", "acceleration", "gap", "force", "dynamic"):
-            found[f"trace_{name}"] = y[:, :, rows[name]].copy()
+            found[f"trace_{name}"] = np.moveaxis(y[rows[name]], 0, -1).copy()
         found["trace_gap"] += plan.gap0
     return found
 
@@ -252,17 +260,17 @@ def _stats(plan: _Plan, units: list[Profile], times: np.ndarray,
     rows = plan.rows
     got: dict[str, np.ndarray] = {}
     if "peak" in wanted:
-        got["peak"], got["peak_step"] = _peaks(y[:, :, rows["displacement"]])
+        got["peak"], got["peak_step"] = _peaks(y[rows["displacement"]])
     if "acceleration" in wanted:
-        got["peak_acceleration"] = _peaks(y[:, :, rows["acceleration"]])[0]
+        got["peak_acceleration"] = _peaks(y[rows["acceleration"]])[0]
     if "gap" in wanted:
-        high, high_at, low, low_at = _extremes(y[:, :, rows["gap"]])  # (R, G)
-        got["gap_low_step"], got["gap_high_step"] = low_at.T, high_at.T  # (G, R)
-        got["gap_low"], got["gap_high"] = low.T, high.T
+        high, high_at, low, low_at = _extremes(y[rows["gap"]])  # (G, R)
+        got["gap_low_step"], got["gap_high_step"] = low_at, high_at
+        got["gap_low"], got["gap_high"] = low, high
     if "force" in wanted:
-        got["peak_force"] = _peaks(y[:, :, rows["force"]])[0]
+        got["peak_force"] = _peaks(y[rows["force"]])[0]
     if "settling" in wanted:
-        dyn = np.abs(y[:, :, rows["dynamic"]])  # (R, K + 1, n)
+        dyn = np.abs(np.moveaxis(y[rows["dynamic"]], 0, -1))  # (R, K + 1, n)
         got["dynamic_peak"] = dyn.max(axis=1)
         got["settling_time"], got["settling_cut_off"] = settling_times(
             times, dyn, plan.model.units, FRACTION, FLOOR)

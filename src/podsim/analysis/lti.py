@@ -290,7 +290,8 @@ class Propagator:
         return np.ascontiguousarray(np.hstack(parts)) if parts \
             else np.zeros((c.shape[0], 0))
 
-    def outputs(self, zs: np.ndarray | list[np.ndarray], m: np.ndarray) -> np.ndarray:
+    def outputs(self, zs: np.ndarray | list[np.ndarray], m: np.ndarray,
+                time_major: bool = True) -> np.ndarray:
         """y = m z for every run and time: one real matrix product over all blocks.
 
         Parameters
@@ -299,17 +300,23 @@ class Propagator:
             From :meth:`solve` (or :meth:`run`), (R, K + 1, S).
         m : numpy.ndarray
             From :meth:`output_map` (O x S).
+        time_major : bool
+            (R, K + 1, O), as a trace is labelled; else (O, R, K + 1), each output's trace
+            contiguous (for reductions over time). The same product either way (BLAS reads
+            the transposed operand as it is).
 
         Returns
         -------
         numpy.ndarray
-            (R, K + 1, O).
         """
         z = _one(zs)
         r, k, s = z.shape
         if s == 0:
             raise ValueError("no reachable state: every output is zero")
-        return (z.reshape(r * k, s) @ m.T).reshape(r, k, m.shape[0])
+        flat = z.reshape(r * k, s)
+        if time_major:
+            return (flat @ m.T).reshape(r, k, m.shape[0])
+        return (m @ flat.T).reshape(m.shape[0], r, k)
 
 
 def _one(zs: np.ndarray | list[np.ndarray]) -> np.ndarray:

@@ -275,12 +275,16 @@ def simulate(model: LinearModel | NonlinearModel, profile: Profile, t_end: float
     if x_init.shape != (big,):
         need = f"2 x {n} = {2 * n}" + (f" or {big}" if big > 2 * n else "")
         raise ArgumentError(Problem("x0", x_init.shape, f"must have {need} entries"))
-    system: Any = NonlinearSystem(model, profile) if isinstance(model, NonlinearModel) \
-        else StateSpace.from_model(model)
     engine = SOLVERS[solver]
-    states, info = engine.solve(system, profile, times, x_init)
     settings = {"t_end_s": float(times[-1]), "dt_s": dt, "nonlinear": nonlinear,
                 **engine.describe()}
+    if isinstance(model, LinearModel) and isinstance(engine, ExactSolver):
+        # Only the labelled outputs, straight from the block states (no states array).
+        return _package(model, profile, times, _exact_outputs(model, profile, times, x_init),
+                        settings, nonlinear=False)
+    system: Any = NonlinearSystem(model, profile) if isinstance(model, NonlinearModel) \
+        else StateSpace.from_model(model)
+    states, info = engine.solve(system, profile, times, x_init)
     ds = dataset(model, profile, times, states, settings)
     if "touchdown_time_s" in info:
         ds.attrs["touchdown_time_s"] = info["touchdown_time_s"]
@@ -313,69 +317,122 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
     its ``settings``, the ``operating_point``, the ``nonlinear`` flag and the touchdown time and
     element. The JSON attributes are strict JSON (a non-finite number is ``null``).
     """
-    import xarray as xr
-
-    from podsim.analysis.export import attr_json
-    from podsim.core.provenance import podsim_version
-
-    model = source.linear if isinstance(source, NonlinearModel) else source
+    if not isinstance(source, NonlinearModel):
+        return _package(source, profile, times, _linear_parts(source, profile, times, states),
+                        settings, nonlinear=False)
+    model = source.linear
     n = model.size
     q, v = states[:, :n], states[:, n:2 * n]
     a_in = profile.accel(times, side="right")
-    quasi, rigid = _modal_split(model, q, a_in)
+    _, rigid = _modal_split(model, q, a_in)
     rows = model.rows
     delta, delta_dot = q @ rows.T, v @ rows.T
     k = np.array([el.stiffness for el in model.elements])
     c = np.array([el.damping for el in model.elements])
     forces = -(delta * k + delta_dot * c)
     internal_states = states[:, 2 * n:]
-    j0 = 0
-    for d in model.dynamic if not isinstance(source, NonlinearModel) else ():
-        dyn, e = d.dynamics, d.element
-        forces[:, e] = -(internal_states[:, j0:j0 + d.size] @ dyn.C + dyn.D * delta[:, e]
-                         + dyn.c * delta_dot[:, e])
-        j0 += d.size
     alive = ~np.isnan(q[:, 0])
-    if isinstance(source, NonlinearModel):
-        speed = source.speed + profile.speed(times)
-        internal = np.full_like(q, np.nan)
-        y = internal_states[alive] if source.pressures is not None else None
-        internal[alive] = source.internal_force(q[alive], v[alive], speed[alive], y)
-        qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) + internal).T).T
-        nl = np.zeros_like(forces)
-        nl[alive] = source.element_forces(q[alive], speed[alive], y)[0]
-        c_gap = c.copy()
-        if source.pressures is not None:  # their pressures carry the damping
-            c_gap[source.pressures.columns] = 0.0
-        forces[:, source.gap_index] = nl[:, source.gap_index] \
-            - (delta_dot * c_gap)[:, source.gap_index]
-        quasi = _nonlinear_quasi_static(source, profile, times)
-    elif model.dynamic:
-        # The acceleration rows of the state space (what Outputs.accel_map holds), without
-        # building the force and gap maps too.
-        a_mat, b_vec = model.state_space()
-        qdd = states @ a_mat[n:2 * n].T + np.outer(a_in, b_vec[n:2 * n])
-    else:
-        qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) - v @ model.C
-                                        - q @ model.K).T).T
+    speed = source.speed + profile.speed(times)
+    internal = np.full_like(q, np.nan)
+    y = internal_states[alive] if source.pressures is not None else None
+    internal[alive] = source.internal_force(q[alive], v[alive], speed[alive], y)
+    qdd = np.linalg.solve(model.M, (np.outer(a_in, model.b) + internal).T).T
+    nl = np.zeros_like(forces)
+    nl[alive] = source.element_forces(q[alive], speed[alive], y)[0]
+    c_gap = c.copy()
+    if source.pressures is not None:  # their pressures carry the damping
+        c_gap[source.pressures.columns] = 0.0
+    forces[:, source.gap_index] = nl[:, source.gap_index] \
+        - (delta_dot * c_gap)[:, source.gap_index]
+    quasi = _nonlinear_quasi_static(source, profile, times)
     gaps = model.gap_elements()
     gap0 = np.array([model.elements[i].gap for i in gaps], dtype=float)
     gain = np.array([model.elements[i].gap_gain for i in gaps])
+    parts = {"displacement": q, "velocity": v, "acceleration": qdd, "quasi_static": quasi,
+             "dynamic": q - quasi - rigid, "gap": gap0 + gain * delta[:, gaps],
+             "force": forces, "profile_accel": a_in}
+    return _package(model, profile, times, parts, settings, nonlinear=True)
+
+
+def _exact_outputs(model: LinearModel, profile: Profile, times: np.ndarray,
+                   x0: np.ndarray) -> dict[str, np.ndarray]:
+    """The labelled outputs of the exact run of ``model`` from ``x0`` on ``times``: the
+    displacements, velocities, accelerations, gaps, element forces and the rigid-mode part,
+    all as one real product of the block states (:meth:`~podsim.analysis.lti.Propagator.
+    outputs`, time-major); the same maps as :func:`dataset` applies to the states
+    (:meth:`~podsim.models.linear.LinearModel.outputs`), so the same values to round-off.
+    A grid that is not uniform runs through the states (:class:`ExactSolver`)."""
+    if len(_uniform_stretches(times)) != 1:
+        states, _ = ExactSolver().solve(StateSpace.from_model(model), profile, times, x0)
+        return _linear_parts(model, profile, times, states)
+    n, big = model.size, model.state_size
+    out = model.outputs()
+    flex, projector = modal_parts(model)
+    eye = np.eye(n, big)
+    maps = [eye, np.eye(n, big, n), out.accel_map, out.gap_map, out.force_map,
+            projector.T @ eye]  # q, q', q'', gap - gap0, force, rigid part
+    sizes = [m.shape[0] for m in maps]
+    a, b = model.state_space()
+    prop = Propagator.of(a, b, x0)
+    if prop.states.size:
+        h = float(times[-1] - times[0]) / (times.size - 1)
+        with threadpool_limits(limits=1, user_api="blas"):
+            z = prop.solve(h, sample([profile], times), x0)
+            y = prop.outputs(z, prop.output_map(np.vstack(maps)))[0]
+    else:  # nothing moves: every output stays at rest
+        y = np.zeros((times.size, sum(sizes)))
+    q, v, qdd, dgap, force, rigid = np.split(y, np.cumsum(sizes)[:-1], axis=1)
+    a_in = profile.accel(times, side="right")
+    quasi = np.outer(a_in, flex)
+    return {"displacement": q, "velocity": v,
+            "acceleration": qdd + np.outer(a_in, out.accel_input), "quasi_static": quasi,
+            "dynamic": q - quasi - rigid, "gap": out.gap0 + dgap, "force": force,
+            "profile_accel": a_in}
+
+
+def _linear_parts(model: LinearModel, profile: Profile, times: np.ndarray,
+                  states: np.ndarray) -> dict[str, np.ndarray]:
+    """The labelled outputs of a linear run from its states (as :func:`dataset`)."""
+    out = model.outputs()
+    n = model.size
+    q, v = states[:, :n], states[:, n:2 * n]
+    a_in = profile.accel(times, side="right")
+    quasi, rigid = _modal_split(model, q, a_in)
+    return {"displacement": q, "velocity": v,
+            "acceleration": states @ out.accel_map.T + np.outer(a_in, out.accel_input),
+            "quasi_static": quasi, "dynamic": q - quasi - rigid,
+            "gap": out.gap0 + states @ out.gap_map.T, "force": states @ out.force_map.T,
+            "profile_accel": a_in}
+
+
+def _package(model: LinearModel, profile: Profile, times: np.ndarray,
+             parts: dict[str, np.ndarray], settings: dict[str, Any], nonlinear: bool) -> Any:
+    """The labelled Dataset of a run's outputs (see :func:`dataset`)."""
+    import xarray as xr
+
+    from podsim.analysis.export import attr_json
+    from podsim.core.provenance import podsim_version
+
+    gaps = model.gap_elements()
     op = model.operating_point
     dims = ("time", "dof")
     ds = xr.Dataset(
         {
-            "displacement": (dims, q, {"long_name": "displacement from equilibrium"}),
-            "velocity": (dims, v, {"long_name": "velocity (unit per s)"}),
-            "acceleration": (dims, qdd, {"long_name": "acceleration (unit per s^2)"}),
-            "quasi_static": (dims, quasi, {"long_name": "static deflection under b a(t)"}),
-            "dynamic": (dims, q - quasi - rigid,
+            "displacement": (dims, parts["displacement"],
+                             {"long_name": "displacement from equilibrium"}),
+            "velocity": (dims, parts["velocity"], {"long_name": "velocity (unit per s)"}),
+            "acceleration": (dims, parts["acceleration"],
+                             {"long_name": "acceleration (unit per s^2)"}),
+            "quasi_static": (dims, parts["quasi_static"],
+                             {"long_name": "static deflection under b a(t)"}),
+            "dynamic": (dims, parts["dynamic"],
                         {"long_name": "displacement minus quasi-static and rigid-mode parts"}),
-            "gap": (("time", "gap_element"), gap0 + gain * delta[:, gaps],
+            "gap": (("time", "gap_element"), parts["gap"],
                     {"units": "m", "long_name": "gap to the guideway"}),
-            "force": (("time", "element"), forces,
+            "force": (("time", "element"), parts["force"],
                       {"units": "N", "long_name": "element force minus its static force"}),
-            "profile_accel": ("time", a_in, {"units": "m/s^2", "long_name": "a(t+)"}),
+            "profile_accel": ("time", parts["profile_accel"],
+                              {"units": "m/s^2", "long_name": "a(t+)"}),
             "profile_speed": ("time", profile.speed(times),
                               {"units": "m/s", "long_name": "speed change since t = 0"}),
         },
@@ -404,7 +461,7 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
             "profile_knots": attr_json({"times_s": profile.times, "before_m_s2": profile.before,
                                         "after_m_s2": profile.after}),
             "operating_point": attr_json(op),
-            "nonlinear": int(isinstance(source, NonlinearModel)),
+            "nonlinear": int(nonlinear),
             "touchdown_time_s": float("nan"),
             "touchdown_element": "",
         },
