@@ -208,3 +208,39 @@ def test_a_propagator_is_decomposed_once_per_system() -> None:
     assert not first.blocks[0].X.flags.writeable and not first.betas[0].flags.writeable
     assert lti.Propagator.of(a, 2.0 * b) is not first
     assert lti.Propagator.of(a, b, np.array([1.0, 0.0, 0.0])) is not first
+
+
+@pytest.mark.parametrize("name", ["7dof", "3dof"])
+def test_simulate_outputs_equal_the_dataset_of_the_states(pod: dict[str, LinearModel],
+                                                          name: str) -> None:
+    """simulate forms its outputs straight from the block states (one product); the same
+    run's states through :func:`dataset` (the maps applied to x) give the same Dataset: the
+    same variables, coordinates and attributes, values to round-off (1e-12 of each
+    variable's peak: two groupings of the same sums, measured ~1e-14)."""
+    from podsim.analysis.timeresponse import dataset
+
+    model = pod[name]
+    p = mv.scurve(A, 1.0, jerk=25.0)
+    x0 = np.zeros(model.state_size)
+    x0[0] = 1e-4  # a displaced start too
+    got = simulate(model, p, t_end=1.5, dt=1e-3, x0=x0)
+    times = got["time"].values
+    states = ExactSolver().solve(StateSpace.from_model(model), p, times, x0)[0]
+    ref = dataset(model, p, times, states, json_settings(got))
+    assert list(got.data_vars) == list(ref.data_vars)
+    assert got.attrs.keys() == ref.attrs.keys()
+    for key, value in ref.attrs.items():  # touchdown_time_s is NaN in both
+        assert got.attrs[key] == value or (value != value and got.attrs[key] != got.attrs[key]), key
+    for c in ref.coords:
+        assert np.array_equal(got[c].values, ref[c].values), c
+    for v in ref.data_vars:
+        a, b = got[v].values, ref[v].values
+        assert a.shape == b.shape, v
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * max(np.abs(b).max(), 1e-300),
+                                   err_msg=v)
+
+
+def json_settings(ds: object) -> dict[str, object]:
+    import json
+
+    return dict(json.loads(ds.attrs["settings"]))  # type: ignore[attr-defined]

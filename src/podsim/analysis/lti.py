@@ -729,6 +729,7 @@ def _store(buf: np.ndarray, k: int, z0: np.ndarray | None, out: np.ndarray) -> N
     out[:, 0] = np.atleast_1d(first).view(float) if np.iscomplexobj(buf) else first
     view = np.swapaxes(flat, 1, 2)  # (R, nb, L, width)
     full = k // length
-    out[:, 1:1 + full * length].reshape(r, full, length, -1)[...] = view[:, :full]
+    if full:
+        out[:, 1:1 + full * length].reshape(r, full, length, out.shape[-1])[...] = view[:, :full]
     if k > full * length:
         out[:, 1 + full * length:] = view[:, full, :k - full * length]
