@@ -3,9 +3,14 @@
 with its error against an independent closed-form modal reference.
 
 The model is ``podsim.linear_model("industrial-pod", "7dof")``, the default (dynamic)
-cushions: 7 DOFs and 40 pressure states, 54 states in all; the maneuvers the study's
-accelerating constant, linear and S-curve profiles (0.5 g mean over 10 s), 15 s at 1 ms; and
-the constant one on the quasi-static cushions (14 states).
+cushions on mounted pads: 27 DOFs (the view's 7 and 20 pad heaves) and 40 pressure states,
+94 states in all; the maneuvers the study's accelerating constant, linear and S-curve
+profiles (0.5 g mean over 10 s), 15 s at 1 ms; and the constant one on the first reference
+pod's quasi-static cushions (``industrial-pod-v1``, rigid pads: 14 states).
+
+``podsim.simulate`` is timed as a user calls it: the labelled Dataset with every DOF's
+displacement, velocity and acceleration, their quasi-static and dynamic parts, every gap and
+element force (the baselines return the states only).
 
 Every baseline solves the same state-space system ``x' = A x + B a(t)`` (A, B from
 ``LinearModel.state_space``) from rest, with the same output times:
