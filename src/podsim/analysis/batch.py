@@ -7,6 +7,11 @@ one more axis of the same array operations). Each chunk's outputs (displacements
 accelerations, gaps, element forces, the dynamic part) are formed only where a measure asks
 for them, reduced over time at once, and dropped; so memory is bounded by the chunk
 (:data:`CHUNK_BYTES`), not by the number of runs, unless full traces are asked for.
+A chunk's outputs are one real matrix product of its block states
+(:meth:`~podsim.analysis.lti.Propagator.outputs`), laid out output by output so that every
+reduction over time runs along contiguous memory; its ~O x S x K multiply-adds per run (O
+outputs, S block states, K steps) are what a run that is not superposed costs at least. The
+products and array operations release the GIL, so ``jobs`` threads share the cores.
 
 The measures follow :mod:`podsim.analysis.measures`: ``peak`` (max |q| and when), the
 ``acceleration`` peak (max |q''|), the ``gap`` minima (the smallest gap and its element and
