@@ -15,8 +15,10 @@ every step) are one real matrix product of ~O x S x K multiply-adds (153 x 96 x 
 count is 2,000 (not the 10,000 of the target's wording) so that the four batch runs finish in
 minutes: with a third of them S-curves the rate is the same at any count (the superposed
 two thirds cost next to nothing), and the measures held per run are a few kB. Each
-side runs in a fresh child process, so its peak resident memory (ru_maxrss, the child's own
-and the largest of its worker processes') is its own.
+side runs in a fresh child process, so its peak resident memory is its own: the child's
+VmHWM (ru_maxrss would not do: on Linux a child started from a large process reads that
+process's high-water mark, measured 425 MB for a child of a 425 MB parent whose own VmHWM
+was 9 MB).
 
 Written against ``podsim.simulate_batch(models, profiles, t_end=None, dt=None, *,
 traces=False, jobs=1)`` with one model for every profile (or, if the call refuses that, a
@@ -44,6 +46,14 @@ model = podsim.linear_model("POD", "7dof")
 kinds = [(k, b) for k in ("constant", "linear", "scurve") for b in (False, True)]
 means = np.linspace(0.1, 0.5, -(-COUNT // len(kinds))) * 9.80665
 profiles = [standard(k, float(m), DEFAULT.duration, b) for m in means for k, b in kinds][:COUNT]
+
+
+def HWM():  # this process's own peak resident memory [MB] (VmHWM: reset by exec), or None
+    try:
+        with open("/proc/self/status") as f:
+            return next(int(ln.split()[1]) / 1024.0 for ln in f if ln.startswith("VmHWM:"))
+    except (OSError, StopIteration):
+        return None
 """
 
 BATCH = SETUP + """
@@ -61,7 +71,8 @@ else:
         form = "a model per profile"
     took = time.perf_counter() - t0
     runs = int(res.sizes["run"]) if hasattr(res, "sizes") else len(profiles)
-    print(json.dumps({"available": True, "seconds": took, "runs": runs, "form": form}))
+    print(json.dumps({"available": True, "seconds": took, "runs": runs, "form": form,
+                      "hwm_MB": HWM()}))
 """
 
 LOOP = SETUP + """
@@ -109,7 +120,11 @@ def _pod_rows(pod: str, count: int, subset: int, t_end: float, available: bool) 
             continue
         seconds = got["value"]["seconds"]
         rate = got["value"]["runs"] / seconds
-        peak = got["self_MB"] + (got["children_MB"] if jobs > 1 else 0.0)
+        # ru_maxrss keeps the forking parent's high-water mark across exec on Linux (every
+        # child of a large benchmark process would read the parent's size), so the child's
+        # own VmHWM is the measure where there is one. The batch's workers are threads.
+        hwm = got["value"].get("hwm_MB")
+        peak = hwm if hwm is not None else got["self_MB"]
         cand = Side(f"podsim.simulate_batch jobs={jobs}", seconds, extra={
             "rate_per_s": rate, "self_MB": got["self_MB"], "children_MB": got["children_MB"],
             "call_form": got["value"]["form"]})
@@ -117,6 +132,6 @@ def _pod_rows(pod: str, count: int, subset: int, t_end: float, available: bool) 
                        ">= 2000/s", note=f"{base.seconds / seconds:.3g}x the loop "
                                          f"({1.0 / per_run:.3g}/s)"))
         out.append(Row("b", case + ": peak memory", cand, base, peak, "MB", TARGET_MB, True,
-                       "< 1024 MB", note="ru_maxrss of the child, plus its largest worker's "
-                                         "with jobs 2 (an upper bound of the sum)"))
+                       "< 1024 MB", note="peak resident memory of the child (VmHWM; its "
+                                         "jobs are threads of it)"))
     return out
