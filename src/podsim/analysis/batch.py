@@ -7,6 +7,11 @@ one more axis of the same array operations). Each chunk's outputs (displacements
 accelerations, gaps, element forces, the dynamic part) are formed only where a measure asks
 for them, reduced over time at once, and dropped; so memory is bounded by the chunk
 (:data:`CHUNK_BYTES`), not by the number of runs, unless full traces are asked for.
+A chunk's outputs are one real matrix product of its block states
+(:meth:`~podsim.analysis.lti.Propagator.outputs`), laid out output by output so that every
+reduction over time runs along contiguous memory; its ~O x S x K multiply-adds per run (O
+outputs, S block states, K steps) are what a run that is not superposed costs at least. The
+products and array operations release the GIL, so ``jobs`` threads share the cores.
 
 The measures follow :mod:`podsim.analysis.measures`: ``peak`` (max |q| and when), the
 ``acceleration`` peak (max |q''|), the ``gap`` minima (the smallest gap and its element and
@@ -81,7 +86,7 @@ class _Plan:
 
     model: LinearModel
     propagator: Propagator
-    maps: list[np.ndarray]
+    maps: np.ndarray
     feed: np.ndarray
     rows: dict[str, slice]
     gap0: np.ndarray
@@ -114,27 +119,58 @@ def _plan(model: LinearModel, wanted: Sequence[str], traces: bool) -> _Plan:
     feed = np.concatenate([d for _, _, d in parts])
     ss = StateSpace.from_model(model)
     prop = Propagator.of(ss.A, ss.B)
-    return _Plan(model, prop, prop.output_maps(c_all), feed, rows, out.gap0)
+    return _Plan(model, prop, prop.output_map(c_all), feed, rows, out.gap0)
 
 
 def _chunk_size(plan: _Plan, steps: int) -> int:
-    per_step = 8 * (4 * sum(b.size * (2 if np.iscomplexobj(b.lam) or b.T is not None else 1)
-                            for b in plan.propagator.blocks) + 2 * len(plan.feed))
+    """Runs per chunk: the block states (S), one complex block's windows (its 2p reals) and
+    the outputs (O) with their per-measure temporaries (~2 O), per step and run."""
+    prop = plan.propagator
+    widest = max((b.width for b in prop.blocks), default=0)
+    per_step = 8 * (prop.width + 2 * widest + 3 * len(plan.feed))
     return max(1, int(CHUNK_BYTES // max(per_step * (steps + 1), 1)))
 
 
 def _outputs(plan: _Plan, profiles: list[Profile], times: np.ndarray) -> np.ndarray:
     """The plan's output rows (O, R, K + 1) of the runs of ``profiles`` (the gaps as changes
-    from the trim gap)."""
+    from the trim gap): each output's trace contiguous, for the reductions over time."""
     h = float(times[-1] - times[0]) / (times.size - 1)
     prop = plan.propagator
-    a_in = np.stack([p.accel(times, side="right") for p in profiles])  # (R, K + 1)
     if prop.states.size:
-        y = prop.outputs(prop.run(h, sample(profiles, times)), plan.maps)
+        y = prop.outputs(prop.solve(h, sample(profiles, times)), plan.maps, time_major=False)
     else:
         y = np.zeros((len(plan.feed), len(profiles), times.size))
-    y += plan.feed[:, None, None] * a_in[None]
+    fed = np.flatnonzero(plan.feed)
+    if fed.size:
+        a_in = np.stack([p.accel(times, side="right") for p in profiles])  # (R, K + 1)
+        for lo, hi in _spans(fed):
+            y[lo:hi] += plan.feed[lo:hi, None, None] * a_in
     return y
+
+
+def _spans(index: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of consecutive values in the sorted ``index`` as (first, last + 1)."""
+    cuts = np.flatnonzero(np.diff(index) != 1) + 1
+    return [(int(part[0]), int(part[-1]) + 1) for part in np.split(index, cuts)]
+
+
+def _extremes(y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Per output and run of y (O, R, K + 1): the largest and smallest value over time and
+    their first steps."""
+    high_at, low_at = np.argmax(y, axis=2), np.argmin(y, axis=2)  # (O, R)
+    high = np.take_along_axis(y, high_at[:, :, None], axis=2)[:, :, 0]
+    low = np.take_along_axis(y, low_at[:, :, None], axis=2)[:, :, 0]
+    return high, high_at, low, low_at
+
+
+def _peaks(y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """max |y| over time per run and output (R, O), and its first step (as argmax of |y|
+    gives it), from the extremes without forming |y|."""
+    high, high_at, low, low_at = _extremes(y)
+    size = np.maximum(high, -low)
+    at = np.where(high > -low, high_at, np.where(-low > high, low_at,
+                                                 np.minimum(high_at, low_at)))
+    return size.T, at.T
 
 
 def _evaluate(plan: _Plan, profiles: list[Profile], times: np.ndarray, wanted: Sequence[str],
@@ -144,19 +180,18 @@ def _evaluate(plan: _Plan, profiles: list[Profile], times: np.ndarray, wanted: S
     found: dict[str, np.ndarray] = {}
     rows = plan.rows
     if "peak" in wanted:
-        q = np.abs(y[rows["displacement"]])
-        found["peak"] = q.max(axis=2).T
-        found["peak_time"] = times[np.argmax(q, axis=2)].T
+        found["peak"], at = _peaks(y[rows["displacement"]])
+        found["peak_time"] = times[at]
     if "acceleration" in wanted:
-        found["peak_acceleration"] = np.abs(y[rows["acceleration"]]).max(axis=2).T
+        found["peak_acceleration"] = _peaks(y[rows["acceleration"]])[0]
     if "gap" in wanted:
-        gap = y[rows["gap"]] + plan.gap0[:, None, None]
-        at = np.argmin(gap, axis=2)  # (G, R)
-        low = np.take_along_axis(gap, at[:, :, None], axis=2)[:, :, 0]
+        dgap = y[rows["gap"]]
+        at = np.argmin(dgap, axis=2)  # (G, R)
+        low = np.take_along_axis(dgap, at[:, :, None], axis=2)[:, :, 0] + plan.gap0[:, None]
         # The trim gap: the first sample, at rest at equilibrium.
-        _gaps(plan, low, at, gap[:, :, 0], times, found)
+        _gaps(plan, low, at, dgap[:, :, 0] + plan.gap0[:, None], times, found)
     if "force" in wanted:
-        found["peak_force"] = np.abs(y[rows["force"]]).max(axis=2).T
+        found["peak_force"] = _peaks(y[rows["force"]])[0]
     if "settling" in wanted:
         dyn = np.abs(np.moveaxis(y[rows["dynamic"]], 0, -1))  # (R, K + 1, n)
         found["dynamic_peak"] = dyn.max(axis=1)
@@ -230,20 +265,15 @@ def _stats(plan: _Plan, units: list[Profile], times: np.ndarray,
     rows = plan.rows
     got: dict[str, np.ndarray] = {}
     if "peak" in wanted:
-        q = np.abs(y[rows["displacement"]])
-        got["peak"] = q.max(axis=2).T
-        got["peak_step"] = np.argmax(q, axis=2).T
+        got["peak"], got["peak_step"] = _peaks(y[rows["displacement"]])
     if "acceleration" in wanted:
-        got["peak_acceleration"] = np.abs(y[rows["acceleration"]]).max(axis=2).T
+        got["peak_acceleration"] = _peaks(y[rows["acceleration"]])[0]
     if "gap" in wanted:
-        dgap = y[rows["gap"]]  # (G, R, K + 1)
-        got["gap_low_step"] = np.argmin(dgap, axis=2)  # (G, R)
-        got["gap_high_step"] = np.argmax(dgap, axis=2)
-        got["gap_low"] = np.take_along_axis(dgap, got["gap_low_step"][:, :, None], axis=2)[..., 0]
-        got["gap_high"] = np.take_along_axis(dgap, got["gap_high_step"][:, :, None],
-                                             axis=2)[..., 0]
+        high, high_at, low, low_at = _extremes(y[rows["gap"]])  # (G, R)
+        got["gap_low_step"], got["gap_high_step"] = low_at, high_at
+        got["gap_low"], got["gap_high"] = low, high
     if "force" in wanted:
-        got["peak_force"] = np.abs(y[rows["force"]]).max(axis=2).T
+        got["peak_force"] = _peaks(y[rows["force"]])[0]
     if "settling" in wanted:
         dyn = np.abs(np.moveaxis(y[rows["dynamic"]], 0, -1))  # (R, K + 1, n)
         got["dynamic_peak"] = dyn.max(axis=1)
