@@ -18,8 +18,11 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Iterable
+import sys
+import time
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -199,6 +202,19 @@ class DesignInfo(Result):
 
 
 @dataclass(frozen=True)
+class PartTime(Result):
+    """Where a study's time went: one part, in the process that ran it."""
+
+    part: str = field(metadata=note("the part (a step, or one of the independent parts)"))
+    process: str = field(metadata=note("'main' (the study's own process) or 'worker'"))
+    wall: float = field(metadata=quantity("s", "its wall-clock time"))
+    cpu: float = field(metadata=quantity("s", "its CPU time in that process"))
+    peak_memory: float = field(
+        metadata=quantity("MB", "the peak resident memory of that process when the part ended "
+                                "(its largest so far, this part's or an earlier one's)"))
+
+
+@dataclass(frozen=True)
 class StudySummary(Result):
     """Everything a study found (``summary.json`` is its :meth:`to_dict`)."""
 
@@ -231,6 +247,10 @@ class StudySummary(Result):
     speed_models: SpeedComparison | None = field(
         default=None, metadata=note("fixed against speed-varying EDS, braking to and "
                                     "accelerating from lift-off; None when skipped"))
+    timing: list[PartTime] | None = field(
+        default=None, metadata=note("the wall and CPU time and peak memory of every part, in "
+                                    "the order they were collected (measured: the one part "
+                                    "of the summary that differs from run to run)"))
 
 
 def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = StudySettings(),
@@ -279,6 +299,8 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     >>> [m.name for m in summary.maneuvers]
     ['braking-constant']
     """
+    from dataclasses import replace
+
     from podsim.analysis import maneuvers
     from podsim.analysis.claims import check
     from podsim.analysis.export import write_results
@@ -306,16 +328,19 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     def step(name: str, detail: str = "") -> None:
         report(progress, Progress(name, _STEPS.index(name) + 1, len(_STEPS), detail))
 
-    step("load and size")
-    explicit, intent = load_explicit(design)
-    twin = _twin(design, settings)
-    step("sizing report")
-    sizing = sizing_report(explicit, intent)
-    step("static equilibrium")
-    equilibrium = solve(explicit)
-    step("modes")
-    models = {view: build(equilibrium, view) for view in VIEWS}
-    modal = {view: modes(lm) for view, lm in models.items()}
+    times: list[PartTime] = []
+    clock = _Clock(times)
+    with clock("load, size, equilibrium and modes"):
+        step("load and size")
+        explicit, intent = load_explicit(design)
+        twin = _twin(design, settings)
+        step("sizing report")
+        sizing = sizing_report(explicit, intent)
+        step("static equilibrium")
+        equilibrium = solve(explicit)
+        step("modes")
+        models = {view: build(equilibrium, view) for view in VIEWS}
+        modal = {view: modes(lm) for view, lm in models.items()}
     profiles = [maneuvers.standard(kind, settings.mean_accel, settings.duration,
                                    direction == "braking", settings.jerk)
                 for direction in settings.directions for kind in settings.profiles]
@@ -327,26 +352,36 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
         # The parts that need only the design start first, the longest first, so the
         # workers are busy while this process runs the linear maneuvers.
         views = [] if "verification" in settings.skip else [
-            parts.submit(_verification, view, cache_dir) for view in VIEWS]
-        sweep = parts.submit(_speed_sweep)
-        speed_part = [] if "speed" in settings.skip else [parts.submit(_speed_models)]
+            parts.submit(f"verification {view}", _verification, view, cache_dir)
+            for view in VIEWS]
+        # The speed models start from the damping sweep's lift-off speed (one speed-envelope
+        # search of the design instead of two): one part.
+        sweep = parts.submit("damping sweep" + ("" if "speed" in settings.skip else
+                                                " and speed-varying EDS"),
+                             _sweep_and_speed, "speed" not in settings.skip)
         stability_part = [] if "stability" in settings.skip else [
-            parts.submit(_stability, "figures" not in settings.skip)]
+            parts.submit("stability across speed", _stability,
+                         "figures" not in settings.skip)]
         ride_part = [] if "ride" in settings.skip else [
-            parts.submit(_ride, cabin, "figures" not in settings.skip)]
+            parts.submit("ride over rough guideways", _ride, cabin,
+                         "figures" not in settings.skip)]
         checks = ([] if "nonlinear" in settings.skip else
-                  [parts.submit(_nonlinear_check, p, settings.t_end, settings.allow_unstable,
-                                cabin) for p in profiles])
+                  [parts.submit(f"nonlinear check {p.name}", _nonlinear_check, p,
+                                settings.t_end, settings.allow_unstable, cabin)
+                   for p in profiles])
         runs: dict[str, xr.Dataset] = {}
         entries = []
-        for n, profile in enumerate(profiles, start=1):
-            step("maneuvers", f"{profile.name} ({n}/{len(profiles)})")
-            runs[profile.name], found = run(models[VIEWS[-1]], profile, t_end=settings.t_end,
-                                            allow_unstable=settings.allow_unstable,
-                                            points=cabin)
-            entries.append(found)
+        with clock("linear maneuvers"):
+            for n, profile in enumerate(profiles, start=1):
+                step("maneuvers", f"{profile.name} ({n}/{len(profiles)})")
+                runs[profile.name], found = run(models[VIEWS[-1]], profile,
+                                                t_end=settings.t_end,
+                                                allow_unstable=settings.allow_unstable,
+                                                points=cabin)
+                entries.append(found)
         step("claims")
-        claims = check(runs)
+        with clock("claims"):
+            claims = check(runs)
         names: list[str] = []
         drawn = []
         if "figures" not in settings.skip:
@@ -354,8 +389,8 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
 
             names = study_figure_names(runs)
             step("figures")
-            drawn = [parts.submit(_figure, name, modal, figure_runs(name, runs))
-                     for name in names]
+            drawn = [parts.submit(f"figure {name}", _figure, name, modal,
+                                  figure_runs(name, runs)) for name in names]
         # This process takes the parts no worker has started yet, from the last submitted
         # (the figures first, then nonlinear checks): every process stays busy to the end.
         parts.help()
@@ -364,10 +399,11 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
             "nonlinear check", f"{profiles[n].name} ({n + 1}/{len(profiles)})"))
         verified = parts.collect(views, lambda n: step("verification (MuJoCo, sympy)",
                                                        VIEWS[n]))
-        (swept,) = parts.collect([sweep], lambda n: None)
         rode = parts.collect(ride_part, lambda n: step("ride over rough guideways"))
         steady = parts.collect(stability_part, lambda n: step("stability across speed"))
-        compared = parts.collect(speed_part, lambda n: step("speed-varying EDS"))
+        ((swept, comparison),) = parts.collect(
+            [sweep], lambda n: None if "speed" in settings.skip else step("speed-varying EDS"))
+    times += parts.times
     ride = rode[0][0] if rode else None
     stable = steady[0][0] if steady else None
     for extra in (*rode, *steady):
@@ -376,11 +412,12 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
         entries = [_with_check(e, c) for (c, _), e in zip(nonlinear, entries, strict=True)]
     verification, skipped, sources = _verification_result(verified)
     step("verdict")
-    verdict = _verdict(explicit, twin, equilibrium, settings, profiles,
-                       [g for _, g in nonlinear] if "nonlinear" not in settings.skip else [],
-                       swept,
-                       lambda event: step("verdict", f"{event.step} {event.detail}".strip()),
-                       _low_guideway(ride))
+    with clock("verdict"):
+        verdict = _verdict(explicit, twin, equilibrium, settings, profiles,
+                           [g for _, g in nonlinear] if "nonlinear" not in settings.skip
+                           else [], swept,
+                           lambda event: step("verdict", f"{event.step} {event.detail}".strip()),
+                           _low_guideway(ride))
     every = [*sizing.warnings, *equilibrium.warnings,
              *(w for m in modal.values() for w in m.warnings), *warnings(entries)]
     summary = StudySummary(
@@ -390,14 +427,18 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
         equilibrium=equilibrium, stiffness=stiffness_rows(models[VIEWS[-1]]), modes=modal,
         maneuvers=entries, claims=claims, warnings=list(dict.fromkeys(every)),
         verification=verification, verification_skipped=skipped, verdict=verdict,
-        verification_source=sources, ride=ride, stability=stable,
-        speed_models=compared[0] if compared else None)
+        verification_source=sources, ride=ride, stability=stable, speed_models=comparison)
     step("reports")
+    with clock("reports"):
+        report_md = render_markdown(summary, figures)
+        report_html = render_html(summary, figures)
+    # The timing goes into summary.json only: the reports stay the same from run to run.
+    summary = replace(summary, timing=times)
     files: dict[str, Any] = {
         "design.toml": dumps(explicit),
         "summary.json": dumps_json(summary.to_dict()),
-        "report.md": render_markdown(summary, figures),
-        "report.html": render_html(summary, figures),
+        "report.md": report_md,
+        "report.html": report_html,
         "results.nc": lambda path: write_results(runs, path, keep=settings.keep),
         **{f"figures/{name}.png": data for name, data in figures.items()},
     }
@@ -544,11 +585,14 @@ def _verification(context: _Context, view: str, cache: Path | None) -> Cached | 
         return "; ".join(p.rule for p in exc.problems)
 
 
-def _speed_sweep(context: _Context) -> SpeedSweep:
-    """The verdict's damping sweep from lift-off to cruise."""
+def _sweep_and_speed(context: _Context, speed: bool
+                     ) -> tuple[SpeedSweep, SpeedComparison | None]:
+    """The verdict's damping sweep from lift-off to cruise and, when ``speed``, the speed
+    models from the sweep's lift-off speed."""
     from podsim.fitness.measure import speed_sweep
 
-    return speed_sweep(context.design)
+    sweep = speed_sweep(context.design)
+    return sweep, _speed_models(context, sweep.lift_off_speed) if speed else None
 
 
 def _ride(context: _Context, points: Any, draw: bool) -> tuple[RideResult, dict[str, bytes]]:
@@ -597,14 +641,13 @@ def _stability(context: _Context, draw: bool) -> tuple[SpeedStability, dict[str,
     return result, figures
 
 
-def _speed_models(context: _Context) -> SpeedComparison:
+def _speed_models(context: _Context, lift: float | None) -> SpeedComparison:
     """Fixed against speed-varying EDS (:func:`podsim.analysis.varying.compare_speed_models`)
-    over the constant 0.5 g brake from cruise to lift-off and acceleration back: the paper's
-    fixed linear model, the linear time-varying one and the nonlinear model with v(t)."""
+    over the constant 0.5 g brake from cruise to ``lift`` (the lift-off speed,
+    :func:`podsim.fitness.measure.lift_off_speed`) and acceleration back: the paper's fixed
+    linear model, the linear time-varying one and the nonlinear model with v(t)."""
     from podsim.analysis.varying import compare_speed_models
-    from podsim.fitness.measure import lift_off_speed
 
-    lift = lift_off_speed(context.design)
     if lift is None:
         raise ArgumentError(Problem("design", context.design.name, "does not levitate at its "
                                     "own speed, so there is no lift-off speed"))
@@ -620,9 +663,41 @@ def _figure(context: _Context, name: str, modal: dict[str, ModalResult],
     return study_figure(name, context.design, context.trim(), modal, runs)
 
 
-def _in_worker(func: Callable[..., Any], *args: Any) -> Any:
+def _peak_mb() -> float:
+    """This process's peak resident memory so far [MB] (0 where it cannot be read)."""
+    try:
+        import resource
+    except ImportError:  # not on Windows
+        return 0.0
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak / (2**20 if sys.platform == "darwin" else 2**10)  # bytes on macOS, else kB
+
+
+def _measured(label: str, process: str, func: Callable[..., Any], *args: Any
+              ) -> tuple[Any, PartTime]:
+    wall, cpu = time.perf_counter(), time.process_time()
+    value = func(*args)
+    return value, PartTime(label, process, time.perf_counter() - wall,
+                           time.process_time() - cpu, _peak_mb())
+
+
+class _Clock:
+    """Times the steps of the study's own process into ``times``."""
+
+    def __init__(self, times: list[PartTime]) -> None:
+        self.times = times
+
+    @contextmanager
+    def __call__(self, label: str) -> Iterator[None]:
+        wall, cpu = time.perf_counter(), time.process_time()
+        yield
+        self.times.append(PartTime(label, "main", time.perf_counter() - wall,
+                                   time.process_time() - cpu, _peak_mb()))
+
+
+def _in_worker(label: str, func: Callable[..., Any], *args: Any) -> tuple[Any, PartTime]:
     assert _WORKER is not None, "worker process without a context"
-    return func(_WORKER, *args)
+    return _measured(label, "worker", func, _WORKER, *args)
 
 
 class _Parts:
@@ -640,6 +715,8 @@ class _Parts:
         self.jobs = jobs
         self.pool: ProcessPoolExecutor | None = None
         self.tasks: list[_Task] = []
+        #: The time of each part, as collected.
+        self.times: list[PartTime] = []
 
     def __enter__(self) -> _Parts:
         if self.jobs > 1:
@@ -656,10 +733,12 @@ class _Parts:
         if self.pool is not None:
             self.pool.shutdown(wait=True, cancel_futures=True)
 
-    def submit(self, func: Callable[..., Any], *args: Any) -> _Task:
-        """Queue ``func(context, *args)`` for a worker, or hold it to run in this process."""
-        future = self.pool.submit(_in_worker, func, *args) if self.pool is not None else None
-        task = _Task(func, args, future)
+    def submit(self, label: str, func: Callable[..., Any], *args: Any) -> _Task:
+        """Queue ``func(context, *args)`` for a worker, or hold it to run in this process;
+        ``label`` names it in the timing."""
+        future = (self.pool.submit(_in_worker, label, func, *args) if self.pool is not None
+                  else None)
+        task = _Task(label, func, args, future)
         self.tasks.append(task)
         return task
 
@@ -676,7 +755,9 @@ class _Parts:
         """The results of ``tasks`` in order; ``done(i)`` as task ``i`` is collected."""
         out = []
         for i, task in enumerate(tasks):
-            out.append(task.result(self.local))
+            value, spent = task.result(self.local)
+            out.append(value)
+            self.times.append(spent)
             done(i)
         return out
 
@@ -685,20 +766,24 @@ class _Parts:
 class _Task:
     """A part: queued for a worker (``future``), or to run in this process."""
 
+    label: str
     func: Callable[..., Any]
     args: tuple[Any, ...]
-    future: Future[Any] | None
+    future: Future[tuple[Any, PartTime]] | None
     ran: bool = False
-    value: Any = None
+    value: tuple[Any, PartTime] | None = None
 
     def run(self, context: _Context) -> None:
-        self.value = self.func(context, *self.args)
+        self.value = _measured(self.label, "main", self.func, context, *self.args)
         self.ran = True
         self.args = ()  # drop the inputs (a figure's runs) once used
 
-    def result(self, context: _Context) -> Any:
+    def result(self, context: _Context) -> tuple[Any, PartTime]:
+        """The part's value and its time."""
         if self.future is not None:
             return self.future.result()
         if not self.ran:
             self.run(context)
-        return self.value
+        assert self.value is not None
+        value, self.value = self.value, None  # collected once; the part's memory goes
+        return value

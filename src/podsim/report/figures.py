@@ -78,8 +78,9 @@ def caption(name: str) -> str:
     return text.format(direction=direction or "maneuvering")
 
 
-def new_figure(width: float, height: float) -> Figure:
-    """A fresh figure on an Agg canvas (no pyplot).
+def new_figure(width: float, height: float, layout: bool = True) -> Figure:
+    """A fresh figure on an Agg canvas (no pyplot), its size in inches; ``layout`` False for
+    a figure that places its axes itself (no layout engine).
 
     Raises
     ------
@@ -95,7 +96,7 @@ def new_figure(width: float, height: float) -> Figure:
         raise MissingDependency("podsim's figures need matplotlib: pip install "
                                 f"'podsim[report]' ({exc})") from exc
 
-    fig = Figure(figsize=(width, height), layout="constrained")
+    fig = Figure(figsize=(width, height), layout="constrained" if layout else None)
     FigureCanvasAgg(fig)
     return fig
 
@@ -289,24 +290,39 @@ def mode_shape_figure(modal_results: Mapping[str, ModalResult]) -> Figure:
     undamped frequency, damping ratio and description; rigid modes drawn grey and hatched.
 
     ``modal_results`` maps a view name to its :class:`~podsim.analysis.modal.ModalResult`.
+
+    The layout is fixed (margins in inches, one band of rows per view) rather than solved:
+    with tens of panels of tens of bars the layout engine took most of the drawing time.
     """
     if not modal_results:
         raise ValueError("mode_shape_figure needs at least one view's modal result")
     rows = [max(1, math.ceil(len(r.modes) / _MODE_COLUMNS)) for r in modal_results.values()]
-    fig = new_figure(14.0, 0.6 + 2.9 * sum(rows))
-    subs = fig.subfigures(len(modal_results), 1, height_ratios=rows, squeeze=False)[:, 0]
-    for sub, (view, result), nrow in zip(subs, modal_results.items(), rows, strict=True):
-        sub.suptitle(f"{view}: {len(result.modes)} modes", fontweight="bold")
-        axes = sub.subplots(nrow, _MODE_COLUMNS, squeeze=False, sharey=True)
+    labels = max(len(f"{d} [{r.dof_units[d]}]") for r in modal_results.values()
+                 for d in r.dofs)
+    # inches: a view's title band, each row (a two-line panel title, the bars, the x label)
+    band, row_h, width = 0.45, 2.9, 14.0
+    height = 0.15 + sum(band + row_h * n for n in rows)
+    fig = new_figure(width, height, layout=False)
+    left = min(0.3, (0.25 + 0.062 * labels) / width)  # the y tick labels, 8 pt
+    top = height - 0.1
+    for (view, result), nrow in zip(modal_results.items(), rows, strict=True):
+        fig.text(0.5, (top - 0.12) / height, f"{view}: {len(result.modes)} modes",
+                 ha="center", va="top", fontweight="bold", fontsize=12)
+        upper, lower = top - band, top - band - row_h * nrow
+        grid = fig.add_gridspec(nrow, _MODE_COLUMNS, left=left, right=1.0 - 0.15 / width,
+                                top=(upper - 0.55) / height, bottom=(lower + 0.45) / height,
+                                hspace=1.0 / (row_h - 1.0), wspace=0.08)
         dofs = list(result.dofs)
         units = result.dof_units
-        for k, ax in enumerate(axes.flat):
-            if k >= len(result.modes):
-                ax.set_axis_off()
-                continue
-            _mode_bars(ax, result.modes[k], dofs)
+        ticks = [f"{x} [{units[x]}]" for x in dofs]
+        for k, mode in enumerate(result.modes):
+            ax = fig.add_subplot(grid[k // _MODE_COLUMNS, k % _MODE_COLUMNS])
+            _mode_bars(ax, mode, dofs)
             if k % _MODE_COLUMNS == 0:
-                ax.set_yticks(range(len(dofs)), [f"{x} [{units[x]}]" for x in dofs])
+                ax.set_yticks(range(len(dofs)), ticks)
+            else:
+                ax.set_yticks([])
+        top = lower
     return fig
 
 
@@ -339,6 +355,47 @@ def _select(runs: Mapping[str, xr.Dataset], direction: str | None) -> dict[str, 
         have = sorted({str(ds.attrs.get("direction")) for ds in runs.values()})
         raise ValueError(f"no run with direction '{direction}' (runs have {have})")
     return chosen
+
+
+#: Time series longer than this are drawn thinned (:func:`thin`): a figure is at most
+#: about 1400 pixels wide, so two points per pixel column show everything a line can.
+MAX_POINTS = 4000
+
+
+def thin(t: np.ndarray, y: np.ndarray, most: int = MAX_POINTS) -> tuple[np.ndarray, np.ndarray]:
+    """A time series cut to about ``most`` points for drawing: the smallest and the largest
+    sample of each of at most ``most / 2`` equal runs of samples and the two ends, in time
+    order (at most ``most`` + 2 points). Every extreme of the line is kept, so the drawn peaks
+    and minima are the data's own; a series of ``most`` points or fewer is returned as it is.
+
+    Parameters
+    ----------
+    t, y : ndarray
+        Times and values, of one length.
+    most : int
+        About how many points to keep (>= 2).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        The kept times and values.
+    """
+    n = len(t)
+    if n <= most:
+        return t, y
+    size = math.ceil(n / (most // 2))
+    runs = math.ceil(n / size)
+    padded = np.full(runs * size, np.nan)
+    padded[:n] = y
+    blocks = padded.reshape(runs, size)
+    start = np.arange(runs) * size
+    # NaN (a padded end, samples after a touchdown) is never an extreme; an all-NaN run
+    # keeps its first sample, so a gap in the line stays a gap.
+    low = np.argmin(np.where(np.isnan(blocks), np.inf, blocks), axis=1)
+    high = np.argmax(np.where(np.isnan(blocks), -np.inf, blocks), axis=1)
+    chosen = np.unique(np.concatenate([[0, n - 1], start + low, start + high]))
+    chosen = chosen[chosen < n]
+    return t[chosen], y[chosen]
 
 
 def _profile(ds: xr.Dataset) -> str:
@@ -388,7 +445,7 @@ def _response_axes(fig: Figure, runs: Mapping[str, xr.Dataset],
     for k, (ax, (dof, what, note)) in enumerate(zip(axes.flat, panels, strict=True)):
         for name, ds in runs.items():
             values, unit = _dof_series(ds, dof)
-            ax.plot(ds["time"].values, values, label=labels[name] if k == 0 else None,
+            ax.plot(*thin(ds["time"].values, values), label=labels[name] if k == 0 else None,
                     **_style(ds))
         ax.set_ylabel(f"{what} [{unit}]" + (f"\n({note})" if note else ""))
         ax.axhline(0.0, color="k", lw=0.5)
@@ -486,7 +543,7 @@ def gap_figure(runs: Mapping[str, xr.Dataset]) -> Figure:
                 gap = _min_gap(ds, magnets)
                 if gap is not None:
                     low = min(low, float(gap.min()) * 1e3)
-                    ax.plot(ds["time"].values, gap * 1e3, **_style(ds),
+                    ax.plot(*thin(ds["time"].values, gap * 1e3), **_style(ds),
                             label=f"{labels[name]}: min {gap.min() * 1e3:.4g} mm")
             smallest.append(low)
             ax.set_ylabel(f"{what} [mm]")
@@ -514,8 +571,8 @@ def profile_figure(runs: Mapping[str, xr.Dataset]) -> Figure:
         top, bottom = axes[0, col], axes[1, col]
         for name, ds in chosen.items():
             t = ds["time"].values
-            top.plot(t, ds["profile_accel"].values, label=labels[name], **_style(ds))
-            bottom.plot(t, ds["profile_speed"].values, **_style(ds))
+            top.plot(*thin(t, ds["profile_accel"].values), label=labels[name], **_style(ds))
+            bottom.plot(*thin(t, ds["profile_speed"].values), **_style(ds))
         top.set_ylabel("a(t) [m/s²]")
         top.secondary_yaxis("right", functions=(lambda a: a / G0, lambda g: g * G0)
                             ).set_ylabel("[g]")
