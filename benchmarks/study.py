@@ -1,12 +1,14 @@
 """(f) ``podsim study`` as a user runs it (the industrial pod, every default), in a child
 process: its wall time and its peak resident memory (ru_maxrss of the study process and of
 its own worker processes, the largest of them; read by a wrapper process so that nothing
-else of this run counts). ``--quick``: one maneuver of 1 s, no nonlinear rerun, verification or
-figures.
+else of this run counts), with the CPU time of the study and its workers and, from the
+study's own ``summary.json``, the wall and CPU time of each part (where the time went).
+``--quick``: one maneuver of 1 s, no nonlinear rerun, verification or figures.
 """
 
 from __future__ import annotations
 
+import json
 import shutil
 import sys
 import tempfile
@@ -26,21 +28,28 @@ def rows(quick: bool, baseline_s: float | None = None) -> list[Row]:
     if quick:
         args += ["--profiles", "constant", "--directions", "braking", "--duration", "1",
                  "--t-end", "1.5", "--skip", "nonlinear,verification,figures"]
-    code = ("import json, subprocess, time\n"
+    code = ("import json, resource, subprocess, time\n"
             f"t0 = time.perf_counter()\nres = subprocess.run({args!r}, capture_output=True, "
             "text=True)\n"
+            "use = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
             "print(json.dumps({'seconds': time.perf_counter() - t0, 'rc': res.returncode, "
-            "'err': res.stderr[-2000:]}))\n")
+            "'cpu': use.ru_utime + use.ru_stime, 'err': res.stderr[-2000:]}))\n")
     try:
         got = child(code, cwd=where)
+        found = where / "out" / "summary.json"
+        timing = json.loads(found.read_text())["timing"] if found.is_file() else None
     finally:
         shutil.rmtree(where, ignore_errors=True)
     value = got["value"]
     case = "podsim study" + (" (one 1 s maneuver, parts skipped)" if quick else " (defaults)")
-    extra = {"returncode": value["rc"]}
+    extra: dict[str, object] = {"returncode": value["rc"], "cpu_s": value["cpu"]}
+    if timing:
+        extra["parts"] = {t["part"]: {"process": t["process"], "wall_s": round(t["wall"], 2),
+                                      "cpu_s": round(t["cpu"], 2),
+                                      "peak_MB": round(t["peak_memory"])} for t in timing}
     if baseline_s:
         extra["ratio_to_cushion_baseline"] = value["seconds"] / baseline_s
-    cand = Side("podsim study", value["seconds"], extra=extra)
+    cand = Side("podsim study", value["seconds"], cpu_s=value["cpu"], extra=extra)
     out = [Row("f", case + ": wall time", cand, None, value["seconds"], "s", TARGET_S, True,
                "< 15 s"),
            Row("f", case + ": peak memory", cand, None, got["children_MB"], "MB", TARGET_MB,

@@ -79,6 +79,24 @@ def test_summary_json_is_the_returned_summary(result: tuple[Path, StudySummary],
     assert result[1].to_dict() == summary
 
 
+def test_summary_says_where_the_time_went(summary: dict[str, Any], study: Path) -> None:
+    """Every part is timed once, in the process that ran it, in summary.json (not in the
+    reports, which it would make differ from run to run)."""
+    parts = [t["part"] for t in summary["timing"]]
+    assert len(parts) == len(set(parts))
+    assert {"load, size, equilibrium and modes", "linear maneuvers", "claims", "verdict",
+            "reports", "damping sweep and speed-varying EDS", "stability across speed",
+            "ride over rough guideways", "verification 3dof", "verification 7dof"} <= set(parts)
+    assert sum(p.startswith("nonlinear check ") for p in parts) == 8
+    assert {p.removeprefix("figure ") for p in parts if p.startswith("figure ")} \
+        == FIGURES - {"transmissibility", "guideway-psd", "campbell", "root-locus"}
+    for t in summary["timing"]:
+        assert t["process"] in ("main", "worker")
+        assert 0.0 <= t["wall"] and 0.0 <= t["cpu"] and t["peak_memory"] > 10.0
+    assert summary["timing"][0]["units"] == {"wall": "s", "cpu": "s", "peak_memory": "MB"}
+    assert "peak_memory" not in (study / "report.md").read_text()
+
+
 def test_summary_has_the_measures_with_their_units(summary: dict[str, Any]) -> None:
     assert summary["podsim_version"]
     assert summary["design"] == {"name": "industrial-pod-v1", "sha256": summary["design"]["sha256"],
@@ -264,8 +282,14 @@ def test_worker_processes_and_the_cache_give_the_same_results(tmp_path: Path) ->
                    for s in three.verification_source.values())
         assert "read from the verification cache" in (tmp_path / "three" / "report.md"
                                                        ).read_text()
-    assert _same(dataclasses.replace(two, settings=SMALL, verification_source=None).to_dict(),
-                 dataclasses.replace(one, verification_source=None).to_dict()) == []
+    assert _same(dataclasses.replace(two, settings=SMALL, verification_source=None,
+                                     timing=None).to_dict(),
+                 dataclasses.replace(one, verification_source=None, timing=None).to_dict()) == []
+    # the same parts were timed, in the same order; with jobs 2 some ran in the worker
+    assert one.timing is not None and two.timing is not None
+    assert [t.part for t in one.timing] == [t.part for t in two.timing]
+    assert {t.process for t in one.timing} == {"main"}
+    assert "worker" in {t.process for t in two.timing}
     assert three.verification is not None or one.verification is None
     assert ({v: r.to_dict() for v, r in (three.verification or {}).items()}
             == {v: r.to_dict() for v, r in (two.verification or {}).items()})

@@ -256,3 +256,33 @@ def test_no_matplotlib_at_import_and_no_pyplot_ever() -> None:
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          timeout=120, check=False)
     assert res.returncode == 0, res.stderr
+
+
+def test_thin_keeps_every_extreme_in_time_order() -> None:
+    rng = np.random.default_rng(7)
+    t = np.linspace(0.0, 15.0, 30001)  # a study run: 15 s at 0.5 ms
+    y = np.cumsum(rng.standard_normal(t.size))
+    y[25000:] = np.nan  # after a touchdown
+    tt, yy = F.thin(t, y, most=1000)
+    assert len(tt) <= 1002 and np.all(np.diff(tt) > 0)
+    assert np.nanmax(yy) == np.nanmax(y) and np.nanmin(yy) == np.nanmin(y)
+    assert tt[0] == t[0] and tt[-1] == t[-1]
+    assert np.array_equal(yy[~np.isnan(yy)], y[np.searchsorted(t, tt)][~np.isnan(yy)])
+    assert np.isnan(yy[tt > 16.7]).all() and np.isnan(yy).any()  # the gap stays a gap
+    # every run of samples (ceil(30001 / 500) = 61 each) keeps its own extremes: the drawn
+    # band is the data's band
+    for a in range(0, 25000 - 61, 61):
+        inside = (t[a] <= tt) & (tt <= t[a + 60])
+        assert yy[inside].max() == y[a:a + 61].max() and yy[inside].min() == y[a:a + 61].min()
+    short = np.linspace(0.0, 1.0, 500)
+    assert F.thin(short, short, most=1000)[0] is short  # nothing to thin
+
+
+def test_a_long_run_is_drawn_thinned_with_its_peaks(runs: dict[str, xr.Dataset]) -> None:
+    t = np.linspace(0.0, 15.0, 30001)
+    fine = runs["braking-linear"].interp(time=t)
+    fig = F.maneuver_figure({"braking-linear": fine}, "braking")
+    line = max(fig.axes[1].get_lines(), key=lambda ln: len(ln.get_xdata()))
+    heave = fine["displacement"].sel(dof="body_heave").values * 1e3
+    assert len(line.get_xdata()) <= F.MAX_POINTS + 2
+    assert max(line.get_ydata()) == heave.max() and min(line.get_ydata()) == heave.min()
