@@ -83,7 +83,7 @@ def test_a_small_study_reports_progress(tmp_path: Path) -> None:
     out = tmp_path / "results"
     res = podsim("study", "industrial-pod-v1", "--profiles", "constant", "--directions", "braking",
                  "--skip", "nonlinear,verification,figures,ride,stability,speed",
-                 "--mean-accel", "0.3g",
+                 "--mean-accel", "0.3g", "--duration", "2", "--t-end", "3",
                  "--out", str(out))
     assert res.returncode == 0, res.stderr
     steps = [line for line in res.stderr.splitlines() if line.startswith("[")]

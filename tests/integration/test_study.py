@@ -234,8 +234,10 @@ def test_html_report_in_headless_chromium(study: Path) -> None:
     print(f"study report screenshot: {shot}")
 
 
-SMALL = StudySettings(profiles=("cruise", "constant"), directions=("braking",),
-                      skip=frozenset({"figures", "ride", "stability", "speed"}), jobs=1)
+#: Plumbing, not physics: two short maneuvers (the module's study has the full ones).
+SMALL = StudySettings(profiles=("cruise", "constant"), directions=("braking",), duration=2.0,
+                      t_end=3.0, skip=frozenset({"figures", "ride", "stability", "speed"}),
+                      jobs=1)
 
 
 def _same(a: Any, b: Any, path: str = "") -> list[str]:
