@@ -293,8 +293,8 @@ def run_study(design: DesignLike, out_dir: Path, settings: StudySettings = Study
     --------
     >>> import podsim
     >>> from podsim.study import StudySettings
-    >>> quick = StudySettings(profiles=("constant",), directions=("braking",),
-    ...                       skip=frozenset({"nonlinear", "verification", "figures"}))
+    >>> quick = StudySettings(profiles=("constant",), directions=("braking",), skip=frozenset(
+    ...     {"nonlinear", "verification", "figures", "ride", "stability", "speed"}))
     >>> summary = podsim.run_study("industrial-pod", "study-out", quick)
     >>> [m.name for m in summary.maneuvers]
     ['braking-constant']

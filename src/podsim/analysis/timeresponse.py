@@ -34,6 +34,7 @@ import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 from threadpoolctl import threadpool_limits
 
+from podsim.analysis.lsoda import LsodaSolver
 from podsim.analysis.lti import Propagator, sample
 from podsim.analysis.maneuvers import Profile
 from podsim.core.errors import ArgumentError, Problem, SolverError
@@ -204,13 +205,14 @@ def _terminal(event: Any) -> Any:
     return touchdown
 
 
-#: ``exact``: linear models only. ``ode``: Radau, implicit, for stiff problems and the tight
-#: cross-check of the exact path. ``lsoda``: LSODA, which switches between non-stiff (Adams)
-#: and stiff (BDF) methods by itself; the default for nonlinear models, ~7 times faster than
-#: Radau on them at the same answer (they are mildly stiff: 40 Hz at zeta 0.2 at most).
+#: ``exact``: linear models only. ``ode``: Radau (solve_ivp), implicit, for stiff problems and
+#: the tight cross-check of the exact path. ``lsoda``: LSODA, which switches between non-stiff
+#: (Adams) and stiff (BDF) methods by itself, through ODEPACK's compiled driver
+#: (:class:`~podsim.analysis.lsoda.LsodaSolver`); the default for nonlinear models, ~7 times
+#: faster than Radau on them at the same answer (they are mildly stiff: 40 Hz at zeta 0.2 at
+#: most).
 SOLVERS: dict[str, Solver] = {"exact": ExactSolver(), "ode": OdeSolver(),
-                              "lsoda": OdeSolver(name="lsoda", method="LSODA", rtol=1e-9,
-                                                 atol=1e-15)}
+                              "lsoda": LsodaSolver(rtol=1e-9, atol=1e-15)}
 
 
 def default_dt(model: LinearModel) -> float:
