@@ -346,7 +346,7 @@ def dataset(source: LinearModel | NonlinearModel, profile: Profile, times: np.nd
         c_gap[source.pressures.columns] = 0.0
     forces[:, source.gap_index] = nl[:, source.gap_index] \
         - (delta_dot * c_gap)[:, source.gap_index]
-    quasi = _nonlinear_quasi_static(source, profile, times)
+    quasi = _nonlinear_quasi_static(source, profile, times, int(np.count_nonzero(alive)))
     gaps = model.gap_elements()
     gap0 = np.array([model.elements[i].gap for i in gaps], dtype=float)
     gain = np.array([model.elements[i].gap_gain for i in gaps])
@@ -471,22 +471,30 @@ def _package(model: LinearModel, profile: Profile, times: np.ndarray,
     return ds
 
 
-def _nonlinear_quasi_static(model: NonlinearModel, profile: Profile,
-                            times: np.ndarray) -> np.ndarray:
+def _nonlinear_quasi_static(model: NonlinearModel, profile: Profile, times: np.ndarray,
+                            reached: int | None = None) -> np.ndarray:
     """The nonlinear static deflection at every output time: solved on a coarse grid (at most
-    400 instants, with both sides of every knot) and interpolated linearly in time."""
+    400 instants, with both sides of every knot) and interpolated linearly in time. With
+    ``reached`` (the outputs before a touchdown stopped the run), only the grid up to the
+    last of them is solved (the same grid, so the same values there) and the rest is NaN: the
+    instants past a touchdown are the costly ones (no static solution at all)."""
     knots = profile.breakpoints()
     knots = knots[(knots >= times[0]) & (knots <= times[-1])]
     grid = np.union1d(np.linspace(times[0], times[-1], min(times.size, 400)), knots)
+    out = np.full((times.size, model.linear.size), np.nan)
+    upto = times.size if reached is None else max(int(reached), 1)
+    # The grid points up to the last output reached, and the one after it (to interpolate).
+    used = min(int(np.searchsorted(grid, times[upto - 1], side="left")) + 1, grid.size - 1) + 1
+    grid = grid[:used]
     left = profile.accel(grid, side="left")
     right = profile.accel(grid, side="right")
     speed = model.speed + profile.speed(grid)
     q = model.quasi_static(np.concatenate([left, right]), np.concatenate([speed, speed]))
     q_left, q_right = q[:grid.size], q[grid.size:]
-    out = np.empty((times.size, model.linear.size))
-    k = np.clip(np.searchsorted(grid, times, side="right") - 1, 0, grid.size - 2)
-    w = ((times - grid[k]) / (grid[k + 1] - grid[k]))[:, None]
-    out[:] = (1 - w) * q_right[k] + w * q_left[k + 1]
+    t = times[:upto]
+    k = np.clip(np.searchsorted(grid, t, side="right") - 1, 0, grid.size - 2)
+    w = ((t - grid[k]) / (grid[k + 1] - grid[k]))[:, None]
+    out[:upto] = (1 - w) * q_right[k] + w * q_left[k + 1]
     return out
 
 
