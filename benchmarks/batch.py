@@ -1,4 +1,4 @@
-"""(b) Batch throughput and peak memory: 2,000 maneuvers on the 7-DOF view of each reference
+"""(b) Batch throughput and peak memory: 10,000 maneuvers on the 7-DOF view of each reference
 pod (``industrial-pod``, mounted pads, and ``industrial-pod-v1``, rigid pads, on which the
 targets were set), with ``podsim.simulate_batch`` (per-run measures, no traces), jobs 1 and
 2, against a loop of ``podsim.simulate`` + ``podsim.measures`` (what a user writes without
@@ -11,10 +11,10 @@ scales of two shapes, which the batch solves once each (``superpose``); the S-cu
 move with the mean, so each of them is its own solve, and the rate is mostly theirs: an
 S-curve's outputs (every displacement, acceleration, gap, element force and dynamic part, at
 every step) are one real matrix product of ~O x S x K multiply-adds (153 x 96 x 30,001 on
-``industrial-pod``), which sets the floor of ~10 S-curves per second per core here. The run
-count is 2,000 (not the 10,000 of the target's wording) so that the four batch runs finish in
-minutes: with a third of them S-curves the rate is the same at any count (the superposed
-two thirds cost next to nothing), and the measures held per run are a few kB. Each
+``industrial-pod``), which sets the floor of ~10 S-curves per second per core here. The four
+batch runs take about ten minutes together; with a third of them S-curves the rate hardly
+depends on the count (the superposed two thirds cost next to nothing), and the memory is
+bounded by the chunk, not the count (the measures held per run are a few kB). Each
 side runs in a fresh child process, so its peak resident memory is its own: the child's
 VmHWM (ru_maxrss would not do: on Linux a child started from a large process reads that
 process's high-water mark, measured 425 MB for a child of a 425 MB parent whose own VmHWM
@@ -33,8 +33,8 @@ from typing import Any
 from common import Row, Side, child, unavailable
 
 TARGET_RATE = 2000.0
-#: Maneuvers per batch run (see the module docstring for why not 10,000).
-COUNT = 2_000
+#: Maneuvers per batch run.
+COUNT = 10_000
 TARGET_MB = 1024.0
 
 SETUP = """
