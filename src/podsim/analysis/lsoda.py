@@ -85,7 +85,7 @@ class LsodaSolver:
         edges = np.union1d([times[0], times[-1]], knots[(knots > times[0]) & (knots < times[-1])])
         out = np.full((times.size, x0.size), np.nan)
         out[0] = x = np.asarray(x0, dtype=float)
-        jac = system.jacobian if callable(system.jacobian) else _constant(system.jacobian)
+        jac = system.jacobian if callable(system.jacobian) else constant_jacobian(system.jacobian)
         event = getattr(system, "touchdown", None)
         both = getattr(system, "derivative_event", None)
         for t0, t1 in itertools.pairwise(edges):
@@ -181,7 +181,7 @@ class _Stretch:
         :class:`~podsim.analysis.timeresponse.OdeSolver`)."""
         out = np.full((grid.size, x.size), np.nan)
         out[0] = x
-        events = [_terminal(self.event)] if self.event is not None else None
+        events = [terminal_event(self.event)] if self.event is not None else None
         sol = solve_ivp(self.rhs, (grid[0], grid[-1]), x, method=self.solver.method,
                         t_eval=grid[1:], rtol=self.solver.rtol, atol=self.solver.atol,
                         jac=self.jac, events=events)
@@ -227,11 +227,13 @@ class _Guard:
         return np.asarray(self.stretch.jac(t, x))
 
 
-def _constant(matrix: np.ndarray) -> Any:
+def constant_jacobian(matrix: np.ndarray) -> Any:
+    """A constant Jacobian as the function of (t, x) the solvers take."""
     return lambda t, x: matrix
 
 
-def _terminal(event: Any) -> Any:
+def terminal_event(event: Any) -> Any:
+    """``event(t, x)`` as a terminal solve_ivp event on a falling crossing (a touchdown)."""
     def touchdown(t: float, x: np.ndarray) -> float:
         return float(event(t, x))
 

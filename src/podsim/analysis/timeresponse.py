@@ -34,7 +34,7 @@ import scipy.linalg as sla
 from scipy.integrate import solve_ivp
 from threadpoolctl import threadpool_limits
 
-from podsim.analysis.lsoda import LsodaSolver
+from podsim.analysis.lsoda import LsodaSolver, constant_jacobian, terminal_event
 from podsim.analysis.lti import Propagator, sample
 from podsim.analysis.maneuvers import Profile
 from podsim.core.errors import ArgumentError, Problem, SolverError
@@ -163,8 +163,8 @@ class OdeSolver:
         out = np.full((times.size, x0.size), np.nan)
         out[0] = x = x0
         # A system's Jacobian is a constant matrix (linear) or a function of (t, x) (nonlinear).
-        jac = system.jacobian if callable(system.jacobian) else _constant(system.jacobian)
-        events = [_terminal(system.touchdown)] if hasattr(system, "touchdown") else None
+        jac = system.jacobian if callable(system.jacobian) else constant_jacobian(system.jacobian)
+        events = [terminal_event(system.touchdown)] if hasattr(system, "touchdown") else None
         for t0, t1 in itertools.pairwise(edges):
             # Inside (t0, t1) a(t) is one straight line: evaluate it from its end values so the
             # right-hand side is smooth on the whole interval, ends included.
@@ -190,19 +190,6 @@ class OdeSolver:
                              "touchdown_element": system.closest(x_hit)}
             x = sol.y[:, -1]
         return out, {}
-
-
-def _constant(matrix: np.ndarray) -> Any:
-    return lambda t, x: matrix
-
-
-def _terminal(event: Any) -> Any:
-    def touchdown(t: float, x: np.ndarray) -> float:
-        return float(event(t, x))
-
-    touchdown.terminal = True  # type: ignore[attr-defined]
-    touchdown.direction = -1  # type: ignore[attr-defined]
-    return touchdown
 
 
 #: ``exact``: linear models only. ``ode``: Radau (solve_ivp), implicit, for stiff problems and
