@@ -19,7 +19,6 @@ its gap closes, so the nonlinear model may touch down at a smaller mean.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,18 +30,15 @@ from podsim.analysis.lsoda import LsodaSolver
 from podsim.analysis.maneuvers import Profile
 from podsim.analysis.measures import NEAR_CONTACT, RunMeasures, measures
 from podsim.analysis.passengers import Points
-from podsim.analysis.timeresponse import dataset, default_dt, simulate
+from podsim.analysis.timeresponse import initial_state, output_times, simulate, solve_on
 from podsim.core.constants import G0
-from podsim.core.errors import ArgumentError, Problem
 from podsim.core.results import note, quantity
 from podsim.models.linear import LinearModel
-from podsim.models.nonlinear import NonlinearModel, NonlinearSystem
+from podsim.models.nonlinear import NonlinearModel
 
 #: The nonlinear runs' solver: LSODA at the tolerances of the ``lsoda`` solver of
 #: :mod:`podsim.analysis.timeresponse`, through ODEPACK's own driver (:mod:`podsim.analysis.lsoda`).
 NONLINEAR = LsodaSolver()
-#: Most output samples of one run (as :func:`podsim.analysis.timeresponse.simulate`).
-MAX_STEPS = 2_000_000
 
 
 @dataclass(frozen=True)
@@ -131,30 +127,6 @@ def simulate_checked(model: LinearModel | NonlinearModel, profile: Profile,
     return ds
 
 
-def output_times(model: LinearModel, profile: Profile, t_end: float | None,
-                 dt: float | None) -> tuple[np.ndarray, float]:
-    """The output times of a run, from 0 to ``t_end`` (default 1.5 T) at ``dt`` (default
-    :func:`~podsim.analysis.timeresponse.default_dt` of ``model``), and the step.
-
-    Raises
-    ------
-    ArgumentError
-        For an end time that is not a finite time > 0, a step outside (0, t_end] or more
-        than :data:`MAX_STEPS` steps.
-    """
-    t_end = 1.5 * profile.duration if t_end is None else float(t_end)
-    dt = default_dt(model) if dt is None else float(dt)
-    if not (math.isfinite(t_end) and t_end > 0.0):
-        raise ArgumentError(Problem("t_end", t_end, "must be a finite time > 0 s"))
-    if not (math.isfinite(dt) and 0.0 < dt <= t_end):
-        raise ArgumentError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
-    steps = round(t_end / dt)
-    if steps > MAX_STEPS:
-        raise ArgumentError(Problem("dt", dt, f"gives {steps} steps to {t_end:g} s; "
-                                    f"use at most {MAX_STEPS:,}"))
-    return np.linspace(0.0, steps * dt, steps + 1), dt
-
-
 def simulate_nonlinear(model: NonlinearModel, profile: Profile, t_end: float | None = None,
                        dt: float | None = None, solver: LsodaSolver = NONLINEAR,
                        x0: np.ndarray | None = None) -> Any:
@@ -183,20 +155,7 @@ def simulate_nonlinear(model: NonlinearModel, profile: Profile, t_end: float | N
         For a bad end time, step or initial state.
     """
     times, step = output_times(model.linear, profile, t_end, dt)
-    n, big = model.linear.size, model.state_size
-    start = np.zeros(big) if x0 is None else np.asarray(x0, dtype=float)
-    if start.shape == (2 * n,) and big > 2 * n:
-        start = np.concatenate([start, np.zeros(big - 2 * n)])
-    if start.shape != (big,):
-        need = f"2 x {n} = {2 * n}" + (f" or {big}" if big > 2 * n else "")
-        raise ArgumentError(Problem("x0", start.shape, f"must have {need} entries"))
-    states, info = solver.solve(NonlinearSystem(model, profile), profile, times, start)
-    ds = dataset(model, profile, times, states, {"t_end_s": float(times[-1]), "dt_s": step,
-                                                 "nonlinear": True, **solver.describe()})
-    if "touchdown_time_s" in info:
-        ds.attrs["touchdown_time_s"] = info["touchdown_time_s"]
-        ds.attrs["touchdown_element"] = info["touchdown_element"]
-    return ds
+    return solve_on(solver, model, profile, times, step, initial_state(model, x0))
 
 
 def run(model: LinearModel | NonlinearModel, profile: Profile, t_end: float | None = None,

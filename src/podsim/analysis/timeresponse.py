@@ -198,6 +198,9 @@ class OdeSolver:
 #: (:class:`~podsim.analysis.lsoda.LsodaSolver`); the default for nonlinear models, ~7 times
 #: faster than Radau on them at the same answer (they are mildly stiff: 40 Hz at zeta 0.2 at
 #: most).
+#: Most output samples of one run.
+MAX_STEPS = 2_000_000
+
 SOLVERS: dict[str, Solver] = {"exact": ExactSolver(), "ode": OdeSolver(),
                               "lsoda": LsodaSolver(rtol=1e-9, atol=1e-15)}
 
@@ -240,37 +243,73 @@ def simulate(model: LinearModel | NonlinearModel, profile: Profile, t_end: float
     nonlinear = isinstance(model, NonlinearModel)
     lin = model.linear if isinstance(model, NonlinearModel) else model
     solver = ("lsoda" if nonlinear else "exact") if solver is None else solver
-    t_end = 1.5 * profile.duration if t_end is None else float(t_end)
-    dt = default_dt(lin) if dt is None else float(dt)
-    if not (math.isfinite(t_end) and t_end > 0.0):
-        raise ArgumentError(Problem("t_end", t_end, "must be a finite time > 0 s"))
-    if not (math.isfinite(dt) and 0.0 < dt <= t_end):
-        raise ArgumentError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
+    times, dt = output_times(lin, profile, t_end, dt)
     if solver not in SOLVERS:
         raise ArgumentError(Problem("solver", solver, f"must be one of {', '.join(SOLVERS)}"))
     if nonlinear and solver == "exact":
         raise ArgumentError(Problem("solver", solver, "the exact solver needs a linear model; "
                                   "a nonlinear model runs with the lsoda or ode solver"))
+    x_init = initial_state(model, x0)
+    engine = SOLVERS[solver]
+    if isinstance(model, LinearModel) and isinstance(engine, ExactSolver):
+        # Only the labelled outputs, straight from the block states (no states array).
+        settings = {"t_end_s": float(times[-1]), "dt_s": dt, "nonlinear": False,
+                    **engine.describe()}
+        return _package(model, profile, times, _exact_outputs(model, profile, times, x_init),
+                        settings, nonlinear=False)
+    return solve_on(engine, model, profile, times, dt, x_init)
+
+
+def output_times(model: LinearModel, profile: Profile, t_end: float | None,
+                 dt: float | None) -> tuple[np.ndarray, float]:
+    """The output times of a run, from 0 to ``t_end`` (default 1.5 T) at ``dt`` (default
+    :func:`default_dt` of ``model``), and the step.
+
+    Raises
+    ------
+    ArgumentError
+        For an end time that is not a finite time > 0, a step outside (0, t_end] or more
+        than :data:`MAX_STEPS` steps.
+    """
+    t_end = 1.5 * profile.duration if t_end is None else float(t_end)
+    dt = default_dt(model) if dt is None else float(dt)
+    if not (math.isfinite(t_end) and t_end > 0.0):
+        raise ArgumentError(Problem("t_end", t_end, "must be a finite time > 0 s"))
+    if not (math.isfinite(dt) and 0.0 < dt <= t_end):
+        raise ArgumentError(Problem("dt", dt, f"must be a time in (0, t_end = {t_end:g} s]"))
     steps = round(t_end / dt)
-    if steps > 2_000_000:
+    if steps > MAX_STEPS:
         raise ArgumentError(Problem("dt", dt, f"gives {steps} steps to {t_end:g} s; "
-                                  "use at most 2,000,000"))
-    times = np.linspace(0.0, steps * dt, steps + 1)
-    n = lin.size
-    big = model.state_size if isinstance(model, NonlinearModel) else lin.state_size
+                                    f"use at most {MAX_STEPS:,}"))
+    return np.linspace(0.0, steps * dt, steps + 1), dt
+
+
+def initial_state(model: LinearModel | NonlinearModel, x0: np.ndarray | None) -> np.ndarray:
+    """The start state of a run: ``x0`` as [q, q'] (2n; any internal states start at 0) or
+    whole; default zeros (rest at equilibrium).
+
+    Raises
+    ------
+    ArgumentError
+        For a start of the wrong length.
+    """
+    lin = model.linear if isinstance(model, NonlinearModel) else model
+    n, big = lin.size, model.state_size
     x_init = np.zeros(big) if x0 is None else np.asarray(x0, dtype=float)
     if x_init.shape == (2 * n,) and big > 2 * n:
         x_init = np.concatenate([x_init, np.zeros(big - 2 * n)])
     if x_init.shape != (big,):
         need = f"2 x {n} = {2 * n}" + (f" or {big}" if big > 2 * n else "")
         raise ArgumentError(Problem("x0", x_init.shape, f"must have {need} entries"))
-    engine = SOLVERS[solver]
-    settings = {"t_end_s": float(times[-1]), "dt_s": dt, "nonlinear": nonlinear,
-                **engine.describe()}
-    if isinstance(model, LinearModel) and isinstance(engine, ExactSolver):
-        # Only the labelled outputs, straight from the block states (no states array).
-        return _package(model, profile, times, _exact_outputs(model, profile, times, x_init),
-                        settings, nonlinear=False)
+    return x_init
+
+
+def solve_on(engine: Solver, model: LinearModel | NonlinearModel, profile: Profile,
+             times: np.ndarray, dt: float, x_init: np.ndarray) -> Any:
+    """The labelled run of ``model`` from ``x_init`` on ``times`` by ``engine``, with the
+    touchdown's time and element when one stopped it."""
+    settings = {"t_end_s": float(times[-1]), "dt_s": dt,
+                "nonlinear": isinstance(model, NonlinearModel), **engine.describe()}
     system: Any = NonlinearSystem(model, profile) if isinstance(model, NonlinearModel) \
         else StateSpace.from_model(model)
     states, info = engine.solve(system, profile, times, x_init)

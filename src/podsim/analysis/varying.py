@@ -45,9 +45,8 @@ import numpy as np
 
 from podsim.analysis.lsoda import LsodaSolver
 from podsim.analysis.maneuvers import DEFAULT, Profile, constant, scurve
-from podsim.analysis.simulation import output_times
 from podsim.analysis.simulation import simulate_nonlinear as run_nonlinear
-from podsim.analysis.timeresponse import Solver, dataset
+from podsim.analysis.timeresponse import Solver, dataset, output_times
 from podsim.core.errors import ArgumentError, Problem
 from podsim.core.kinds import ElementKind
 from podsim.core.results import Result, note, quantity
