@@ -10,7 +10,7 @@ OUT ?= results
 $(BIN)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e ".[test,dev,report,verify]"
+	$(BIN)/python -m pip install --quiet -e ".[test,dev,report,verify,sweep]"
 	touch $@
 
 study: $(BIN)/.installed
