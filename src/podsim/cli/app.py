@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from podsim.cli import cfd, cfd_shapes, check, common, envelope, stability, verify
+from podsim.cli import cfd, cfd_shapes, check, common, envelope, stability, sweep, verify
 from podsim.cli.common import say, warn
 from podsim.core.errors import ArgumentError, Problem
 
@@ -452,21 +452,27 @@ design_app = typer.Typer(help="Design files: list, show, export, validate, size.
                          no_args_is_help=True, rich_markup_mode=None)
 cfd_app = typer.Typer(help="Air-cushion CFD with OpenFOAM: one case, a lift map, the "
                            "cushion shape study.", no_args_is_help=True, rich_markup_mode=None)
+sweep_app = typer.Typer(help="Design sweeps: run a spec, resume a stopped sweep, its status "
+                             "and report.", no_args_is_help=True, rich_markup_mode=None)
 
 COMMANDS: dict[typer.Typer, dict[str, Callable[..., None]]] = {
     app: {"size": size_cmd, "equilibrium": equilibrium_cmd, "modes": modes_cmd,
           "simulate": simulate_cmd, "study": study_cmd, "verify": verify.verify_command,
           "check": check.check_command,
-          "envelope": envelope.envelope_command, "stability": stability.stability_command},
+          "envelope": envelope.envelope_command, "stability": stability.stability_command,
+          "optimize": sweep.optimize_cmd},
     design_app: {"list": design_list, "show": design_show, "export": design_export,
                  "validate": design_validate, "size": design_size},
     cfd_app: {"case": cfd.case_cmd, "map": cfd.map_cmd, "shapes": cfd_shapes.shapes},
+    sweep_app: {"run": sweep.run_cmd, "resume": sweep.resume_cmd, "status": sweep.status_cmd,
+                "report": sweep.report_cmd},
 }
 for _group, _commands in COMMANDS.items():
     for _name, _func in _commands.items():
         _group.command(_name)(common.command(_func))
 app.add_typer(design_app, name="design")
 app.add_typer(cfd_app, name="cfd")
+app.add_typer(sweep_app, name="sweep")
 
 
 def main() -> None:

@@ -47,12 +47,12 @@ def progress_bar() -> Iterator[Callable[[Progress], None]]:
     on stderr every 5 % of the points."""
     console = common.err()
     if console.is_terminal:
-        from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
-                                   TimeElapsedColumn, TimeRemainingColumn)
+        from rich import progress as rp
 
-        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                      TextColumn("{task.fields[detail]}"), TimeElapsedColumn(),
-                      TimeRemainingColumn(), console=console, transient=False) as bar:
+        columns = (rp.TextColumn("{task.description}"), rp.BarColumn(),
+                   rp.MofNCompleteColumn(), rp.TextColumn("{task.fields[detail]}"),
+                   rp.TimeElapsedColumn(), rp.TimeRemainingColumn())
+        with rp.Progress(*columns, console=console, transient=False) as bar:
             task = bar.add_task("points", total=None, detail="")
 
             def update(event: Progress) -> None:
@@ -82,9 +82,7 @@ def _print_status(status: Status, folder: str, seconds: float | None = None) -> 
     common.say(f"{word}: {done:,} of {status.total:,} points done, {failed:,} failed, "
                f"{pending:,} pending ({folder})")
     if seconds is not None and seconds > 0:
-        run = done + failed
         common.say(f"this run: {seconds:.1f} s wall")
-        del run
     for index, message in status.errors[:5]:
         first = message.splitlines()[0] if message else ""
         common.say(f"  point {index}: {first}")
@@ -176,3 +174,62 @@ def report_cmd(directory: DirArg) -> None:
 
 
 __all__ = ["progress_bar", "report_cmd", "resume_cmd", "run_cmd", "status_cmd"]
+
+
+def optimize_cmd(
+    spec: Annotated[str, typer.Argument(help="The sweep spec (TOML) with one objective, or "
+                                              "two for a Pareto front; its parameters' "
+                                              "ranges must hold the base design's values.")],
+    out: Annotated[str, typer.Option("--out", help="Folder for the chosen design files and "
+                                                   "the report (new or empty).")],
+    generations: Annotated[int, typer.Option("--generations",
+                                             help="Generations of the search.")] = 8,
+    population: Annotated[int, typer.Option("--population",
+                                            help="Designs per generation.")] = 12,
+    workers: WorkersOpt = 2, dask: DaskOpt = False, scheduler: SchedulerOpt = None,
+    no_check: Annotated[bool, typer.Option(
+        "--no-check", help="Do not run the full podsim check on the chosen designs and the "
+                           "base design.")] = False,
+    as_json: JsonOpt = False,
+) -> None:
+    """Search the spec's ranges from the base design for the best design under its
+    constraints, write it as a design file, and judge it (and the base) by podsim check."""
+    from podsim.sweep.find import optimize_design
+    from podsim.sweep.jobs import as_spec, executor
+
+    with common.options_named(OPTIONS):
+        s = as_spec(spec)
+        ex = executor(_executor(dask, scheduler), workers=workers, scheduler=scheduler)
+        with common.progress_line() as progress:
+            rep = optimize_design(s, out, generations=generations, population=population,
+                                  executor=ex, check=not no_check, jobs=workers,
+                                  progress=progress)
+    if as_json:
+        common.print_json(rep.to_dict())
+    else:
+        _print_optimum(rep, out)
+    if not rep.chosen or (not no_check and any(c.outcome != "PASS" for c in rep.chosen)):
+        raise common.CheckFailed("no design found passes podsim check" if not rep.chosen
+                                 else "a chosen design does not pass podsim check")
+
+
+def _print_optimum(rep: Any, out: str) -> None:
+    if not rep.chosen:
+        common.say(f"FAIL: none of the {rep.evaluations} designs searched meets every "
+                   "constraint")
+        return
+    for c in rep.chosen:
+        verdict = c.outcome or "not checked"
+        margin = ("" if c.check_margin is None
+                  else f", smallest margin {c.check_margin:+.3f}")
+        ref = ("" if rep.reference_margin is None
+               else f" (the base {rep.design}: {rep.reference_outcome}, "
+                    f"{rep.reference_margin:+.3f})")
+        common.say(f"{verdict}: {out}/{c.file}{margin}{ref}")
+        for name, value in c.objectives.items():
+            base = rep.reference_objectives.get(name)
+            common.say(f"  {name} = {value:.6g}" + ("" if base is None
+                                                     else f" (base {base:.6g})"))
+    common.say(f"{rep.evaluations} designs measured ({rep.failed} failed, {rep.feasible} "
+               f"feasible); {rep.algorithm}")
+    common.say(f"report: {out}/report.html")

@@ -72,6 +72,17 @@ class Verdict(Result):
         """True only for PASS."""
         return self.outcome == PASS
 
+    @property
+    def smallest_margin(self) -> float | None:
+        """The smallest relative margin over the required checks (advisory ones left out):
+        how far the design is from failing; negative when one fails, None when a required
+        check was not measured (or none is on)."""
+        required = [c for c in self.checks if not c.advisory]
+        if not required or any(c.value is None for c in required):
+            return None
+        return min(c.relative_margin if c.relative_margin is not None else c.margin or 0.0
+                   for c in required)
+
 
 #: SI unit -> (factor, unit as shown) for values in words and tables.
 SHOWN_UNITS = {"1": (1.0, ""), "m": (1e3, "mm"), "W": (1e-3, "kW")}
