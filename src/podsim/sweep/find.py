@@ -168,8 +168,7 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
         value, or a bad effort.
     """
     from podsim.core.files import check_folder
-    from podsim.sweep.optimize import Problem as Search
-    from podsim.sweep.optimize import optimize
+    from podsim.sweep.optimize import OptimizeProblem, optimize
 
     if len(spec.objectives) not in (1, 2):
         raise ArgumentError(Problem("objective", len(spec.objectives), "an optimisation "
@@ -181,12 +180,17 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
     bounds, start = _problem_inputs(spec)
     ev = _Evaluator(spec, executor)
     with executor:
-        result = optimize(Search(spec.names, bounds, start, len(spec.objectives),
-                                 len(ev.names), ev),
-                          seed=spec.seed, generations=generations, population=population,
-                          progress=progress)
-    picked = ([int(result.best)] if len(spec.objectives) == 1 and result.best is not None
-              else [int(i) for i in result.front])
+        problem = OptimizeProblem(spec.names, bounds, start, ev, len(spec.objectives),
+                                  len(ev.names), log=tuple(p.scale == "log"
+                                                           for p in spec.parameters),
+                                  integer=tuple(p.integer for p in spec.parameters))
+        result = optimize(problem, seed=spec.seed, generations=generations,
+                          population=population, progress=progress)
+    found = ([int(result.best)] if len(spec.objectives) == 1 and result.best is not None
+             else [int(i) for i in result.front] if len(spec.objectives) == 2 else [])
+    # the result's indices, as the evaluations this module kept (the same points, by value)
+    picked = [next(j for j, x in enumerate(ev.X) if np.array_equal(x, result.X[i]))
+              for i in found]
     chosen = _write_chosen(folder, spec, ev, picked)
     ref_outcome = ref_margin = None
     if check:
@@ -199,9 +203,10 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
         ref_obj = {o.measure: float(first[o.measure]) for o in spec.objectives}
     failed = sum(v is None for v in ev.values)
     feasible = sum(v is not None and float(v.get("feasible", 1.0)) == 1.0 for v in ev.values)
-    rep = OptimizeReport(spec.name, spec.design.name, result.algorithm, len(ev.values), failed,
-                         feasible, chosen, ref_outcome, ref_margin, ref_obj,
-                         [float(h) for h in result.history])
+    settings = ", ".join(f"{k} {v}" for k, v in result.settings.items())
+    rep = OptimizeReport(spec.name, spec.design.name, f"{result.algorithm}: {settings}",
+                         len(ev.values), failed, feasible, chosen, ref_outcome, ref_margin,
+                         ref_obj, [float(h) for h in result.best_by_generation[:, 0]])
     from podsim.sweep.page import write_optimize_report
 
     write_optimize_report(folder, spec, rep, ev)
