@@ -309,7 +309,7 @@ def sweep_spec(data: Mapping[str, Any], *, base_dir: str | os.PathLike[str] | No
     raw = data.get("parameter", [])
     if not isinstance(raw, list) or not raw:
         raise _bad("parameter", raw, "must be a non-empty list of [[parameter]] tables")
-    params = tuple(_parameter(p, i, design, method) for i, p in enumerate(raw))
+    params = tuple(_named(_parameter(p, i, design, method), p, i) for i, p in enumerate(raw))
     names = [p.name for p in params]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
@@ -524,6 +524,26 @@ def _parameter(raw: Any, i: int, design: Design | Intent, method: str) -> Parame
                    "give 'values')")
     return Parameter(name, path, "range", unit, float(low), float(high), scale, levels,
                      integer=integer, base=base)
+
+
+#: Names the results use for their own variables: a parameter may not take one.
+RESERVED = ("point", "mode", "status", "error", "seconds")
+
+
+def _named(p: Parameter, raw: Mapping[str, Any], i: int) -> Parameter:
+    """A parameter whose default name (its path's last part) is a measure's or a reserved
+    name is named by its whole path (``magnets_eds_share``); a given name may not be one."""
+    from dataclasses import replace
+
+    from podsim.sweep.measures import MEASURES
+
+    taken = p.name in MEASURES or p.name in RESERVED or p.name.startswith("margin_")
+    if not taken:
+        return p
+    if "name" in raw:
+        raise _bad(f"parameter[{i}].name", p.name, "is the name of a measure or of a results "
+                   "variable; choose another")
+    return replace(p, name=p.path.replace(".", "_").replace("[", "_").replace("]", ""))
 
 
 def _maneuver_unit(name: str) -> str:
