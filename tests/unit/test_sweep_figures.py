@@ -9,6 +9,7 @@ The synthetic sweep is a cushion-like toy: two gap/pressure parameters and a dia
 from __future__ import annotations
 
 import io
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -88,27 +89,42 @@ def sobol_table() -> xr.Dataset:
                 "parameter": ["cushion_gap", "supply_pressure", "pad_diameter"]})
 
 
-def test_every_figure_is_a_png_of_sane_size(small: tuple[xr.Dataset, np.ndarray]) -> None:
-    ds, ok = small
-    front = [int(i) for i in np.flatnonzero(ok)[:5]]
-    made = [
-        F.parallel_coordinates(ds, COLUMNS, ok, highlight={"best": front[0], "reference": 4}),
-        F.parallel_coordinates(ds, COLUMNS, ok, highlight=[front[1]], colour_by="power"),
-        F.response_surface(ds, "cushion_gap", "supply_pressure", "power", ok),
-        F.response_surface(*sweep(grid=True)[:1], "cushion_gap", "supply_pressure", "power",
-                           sweep(grid=True)[1]),
-        F.feasible_region(ds, ["cushion_gap", "supply_pressure", "pad_diameter"], ok),
-        F.feasible_region(ds, ["pad_diameter"], ok),
-        F.pareto_figure(ds["power"].values, -ds["gap_margin"].values, front, ok,
-                        labels=("power", "minus margin"), units=("W", "1"), best=front[0],
-                        reference=(150e3, -0.5)),
-        F.sensitivity_figure(sobol_table()),
-        F.sensitivity_figure(sobol_table().isel(measure=0, drop=True)),
-        F.convergence_figure({"power": [3e5, 2e5, np.nan, 1.4e5], "margin": [0.1, 0.3, 0.4, 0.4]},
-                             units={"power": "W"}),
-    ]
-    for data in made:
-        sane(data)
+def _front(ok: np.ndarray) -> list[int]:
+    return [int(i) for i in np.flatnonzero(ok)[:5]]
+
+
+def _grid_surface() -> bytes:
+    ds, ok = sweep(grid=True)
+    return F.response_surface(ds, "cushion_gap", "supply_pressure", "power", ok)
+
+
+FIGURES: dict[str, Callable[[xr.Dataset, np.ndarray], bytes]] = {
+    "parallel": lambda ds, ok: F.parallel_coordinates(
+        ds, COLUMNS, ok, highlight={"best": _front(ok)[0], "reference": 4}),
+    "parallel-coloured": lambda ds, ok: F.parallel_coordinates(
+        ds, COLUMNS, ok, highlight=[_front(ok)[1]], colour_by="power"),
+    "surface-scattered": lambda ds, ok: F.response_surface(
+        ds, "cushion_gap", "supply_pressure", "power", ok),
+    "surface-grid": lambda ds, ok: _grid_surface(),
+    "region": lambda ds, ok: F.feasible_region(
+        ds, ["cushion_gap", "supply_pressure", "pad_diameter"], ok),
+    "region-one": lambda ds, ok: F.feasible_region(ds, ["pad_diameter"], ok),
+    "pareto": lambda ds, ok: F.pareto_figure(
+        ds["power"].values, -ds["gap_margin"].values, _front(ok), ok,
+        labels=("power", "minus margin"), units=("W", "1"), best=_front(ok)[0],
+        reference=(150e3, -0.5)),
+    "sobol": lambda ds, ok: F.sensitivity_figure(sobol_table()),
+    "sobol-one": lambda ds, ok: F.sensitivity_figure(sobol_table().isel(measure=0, drop=True)),
+    "convergence": lambda ds, ok: F.convergence_figure(
+        {"power": [3e5, 2e5, np.nan, 1.4e5], "margin": [0.1, 0.3, 0.4, 0.4]},
+        units={"power": "W"}),
+}
+
+
+@pytest.mark.parametrize("name", FIGURES)
+def test_every_figure_is_a_png_of_sane_size(small: tuple[xr.Dataset, np.ndarray],
+                                            name: str) -> None:
+    sane(FIGURES[name](*small))
 
 
 def test_the_same_input_gives_the_same_bytes(small: tuple[xr.Dataset, np.ndarray]) -> None:
@@ -232,3 +248,23 @@ def test_display_units_extend_the_verdicts() -> None:
     assert F.display_unit("m") == (1e3, "mm") and F.display_unit("Pa") == (1e-3, "kPa")
     assert F.display_unit("W") == (1e-3, "kW") and F.display_unit("m/s^2") == (1.0, "m/s²")
     assert F.display_unit("Hz") == (1.0, "Hz") and F.display_unit(None) == (1.0, "")
+
+
+def test_the_infeasible_region_is_hatched_on_a_grid() -> None:
+    """Feasible left of the middle gap, infeasible right of it: the hatching (dark lines)
+    fills the right quarter of the axes and not the left; the sample markers alone (same in
+    both) darken a few pixels."""
+    ds, _ = sweep(grid=True)
+    gap = ds["cushion_gap"].values
+    ok = (ds["status"].values == F.DONE) & (gap < 1.2e-3)
+    img = image(F.response_surface(ds, "cushion_gap", "supply_pressure", "power", ok))
+    h, w = img.shape[:2]
+    dark = (img < 0.2).all(axis=2)
+    rows = slice(int(h * (1 - 0.86)), int(h * (1 - 0.09)))
+    left = dark[rows, int(w * 0.09):int(w * (0.09 + 0.70 / 4))].mean()
+    right = dark[rows, int(w * (0.09 + 0.70 * 3 / 4)):int(w * 0.79)].mean()
+    assert right > 0.05 and left < 0.2 * right, (left, right)
+    every = image(F.response_surface(ds, "cushion_gap", "supply_pressure", "power",
+                                     ds["status"].values == F.DONE))
+    unhatched = (every < 0.2).all(axis=2)[rows, int(w * (0.09 + 0.70 * 3 / 4)):int(w * 0.79)]
+    assert unhatched.mean() < 0.2 * right  # negative control: all feasible, no hatching
