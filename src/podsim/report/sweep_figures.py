@@ -138,7 +138,7 @@ def _note(fig: Any, text: str) -> None:
 # ---------------------------------------------------------------- parallel coordinates
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Lines:
     """Which points a parallel-coordinates figure draws, and why the others are not drawn
     (the counts a caption can quote)."""
@@ -513,7 +513,7 @@ def feasible_region(ds: xr.Dataset, parameters: Sequence[str], feasible: Any) ->
     fig = new_figure(side, side, layout=False)
     left, bottom = 0.9 / side, 0.9 / side
     grid = fig.add_gridspec(k, k, left=left, right=1 - 0.55 / side, bottom=bottom,
-                            top=1 - 0.6 / side, wspace=0.08, hspace=0.08)
+                            top=1 - 1.2 / side, wspace=0.08, hspace=0.08)
     size = 10.0 if n <= 500 else 2.0
     for i in range(k):
         vi, li = cols[i]
@@ -548,11 +548,10 @@ def feasible_region(ds: xr.Dataset, parameters: Sequence[str], feasible: Any) ->
                       label=f"failed ({int(failed.sum()):,})"),
                Patch(color=FEASIBLE_COLOUR, alpha=0.6,
                      label="diagonal: feasible share of the finished points per bin [%]")]
-    fig.legend(handles=handles, loc="upper right", bbox_to_anchor=(1 - 0.55 / side,
-                                                                    1 - 0.6 / side),
-               fontsize=8.5, frameon=False)
-    fig.suptitle(f"Feasible region: {int(done.sum()):,} finished points over {k} parameters",
-                 fontsize=11, y=1 - 0.15 / side)
+    fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 1 - 0.45 / side),
+               ncols=2, fontsize=8.5, frameon=False)
+    fig.suptitle(f"Feasible region: {int(done.sum()):,} finished points over {k} "
+                 + ("parameter" if k == 1 else "parameters"), fontsize=11, y=1 - 0.12 / side)
     return png(fig)
 
 
