@@ -222,6 +222,12 @@ def _lines(data: np.ndarray, status: np.ndarray, ok: np.ndarray,
                  int((status == DONE).sum() - valid.sum()))
 
 
+def _alpha(lines: int, most: float) -> float:
+    """Opacity of a bundle of lines: fainter the more there are, so thousands of lines show
+    where they crowd instead of one solid band."""
+    return min(most, 6.0 / max(lines, 1) ** 0.5)
+
+
 def parallel_coordinates(ds: xr.Dataset, columns: Sequence[str], feasible: Any, *,
                          highlight: Mapping[str, int] | Sequence[int] = (),
                          colour_by: str | None = None, max_lines: int = MAX_LINES) -> bytes:
@@ -284,13 +290,15 @@ def parallel_coordinates(ds: xr.Dataset, columns: Sequence[str], feasible: Any, 
         return np.stack([np.broadcast_to(xs, (idx.size, k)), scaled[idx]], axis=-1)
 
     ax.add_collection(LineCollection(segments(drawn.infeasible), colors=INFEASIBLE_COLOUR,
-                                     linewidths=0.5, alpha=0.5, zorder=1))
+                                     linewidths=0.5, alpha=_alpha(drawn.infeasible.size, 0.5),
+                                     zorder=1))
     good = drawn.feasible
+    alpha = _alpha(good.size, 0.6)
     handles = [_legend_line(INFEASIBLE_COLOUR, f"infeasible ({drawn.infeasible_total:,})"),
                _legend_line(FEASIBLE_COLOUR, f"feasible ({good.size:,})")]
     if colour_by is None:
         ax.add_collection(LineCollection(segments(good), colors=FEASIBLE_COLOUR,
-                                         linewidths=0.7, alpha=0.6, zorder=2))
+                                         linewidths=0.7, alpha=alpha, zorder=2))
     else:
         values, label = _column(ds, colour_by, "colour_by")
         finite = values[good][np.isfinite(values[good])]
@@ -298,7 +306,7 @@ def parallel_coordinates(ds: xr.Dataset, columns: Sequence[str], feasible: Any, 
         cmap = colormaps["viridis"].with_extremes(bad="0.35")
         lines = LineCollection(segments(good), cmap=cmap,
                                norm=Normalize(vlo, vhi if vhi > vlo else vlo + 1.0),
-                               linewidths=0.8, alpha=0.75, zorder=2)
+                               linewidths=0.8, alpha=min(1.0, 1.25 * alpha), zorder=2)
         lines.set_array(values[good])
         ax.add_collection(lines)
         bar = fig.colorbar(lines, cax=fig.add_axes((0.89, 0.17, 0.015, 0.66)))
