@@ -14,6 +14,11 @@ per parameter and per measure (attributes ``units``, SI, and ``description``), `
 point; select one slice of a variable with more dimensions first (``ds.isel(mode=0)``).
 Feasibility is the caller's boolean array over the points. Values are SI inside and shown in
 the units of :data:`DISPLAY_UNITS` (mm, kPa, kW, ...).
+
+* :func:`parallel_coordinates` (and :func:`parallel_lines`, which points it draws, with the
+  counts for a caption), :func:`response_surface`, :func:`feasible_region` read the Dataset;
+* :func:`pareto_figure`, :func:`sensitivity_figure`, :func:`convergence_figure` take the
+  optimiser's and the Sobol analysis' results as plain arrays, a small Dataset and a mapping.
 """
 
 from __future__ import annotations
@@ -453,7 +458,8 @@ def response_surface(ds: xr.Dataset, x: str, y: str, z: str, feasible: Any, *,
         Line2D([], [], ls="none", marker="x", color="0.15", label="infeasible sample"),
         Line2D([], [], ls="none", marker="X", color=FAILED_COLOUR,
                label=f"failed or no value ({int(failed.sum())})"),
-        Patch(facecolor="none", edgecolor="k", hatch="///", label="infeasible region"),
+        Patch(facecolor="none", edgecolor="k", hatch="///",
+              label="infeasible region (interpolated)"),
         Line2D([], [], color="k", lw=1.6, label="feasibility boundary"),
     ]
     fig.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.47, 0.95), ncols=5,
@@ -467,15 +473,15 @@ def response_surface(ds: xr.Dataset, x: str, y: str, z: str, feasible: Any, *,
 # ---------------------------------------------------------------- feasible region
 
 
-def _bins(values: np.ndarray, spread: np.ndarray) -> np.ndarray:
+def _bins(values: np.ndarray) -> np.ndarray:
     """Bin edges: one bin per level for a column of few levels (a grid), else 12 equal."""
-    levels = np.unique(spread)
+    levels = np.unique(values)
     if levels.size == 1:
         return np.array([levels[0] - 0.5, levels[0] + 0.5])
     if levels.size <= 12:
         mid = 0.5 * (levels[1:] + levels[:-1])
         return np.concatenate([[2 * levels[0] - mid[0]], mid, [2 * levels[-1] - mid[-1]]])
-    return np.linspace(spread.min(), spread.max(), 13)
+    return np.linspace(levels[0], levels[-1], 13)
 
 
 def feasible_region(ds: xr.Dataset, parameters: Sequence[str], feasible: Any) -> bytes:
@@ -574,7 +580,7 @@ def _limits(ax: Axes, values: np.ndarray, axis: str) -> None:
 def _share(ax: Axes, values: np.ndarray, done: np.ndarray, ok: np.ndarray) -> None:
     """Bars of the feasible share per bin of one column, its scale (0-100 %) on the right."""
     if done.any():
-        edges = _bins(values, values[done])
+        edges = _bins(values[done])
         total, _ = np.histogram(values[done], edges)
         good, _ = np.histogram(values[done & ok], edges)
         share = np.where(total > 0, 100.0 * good / np.maximum(total, 1), 0.0)
