@@ -9,6 +9,8 @@ The synthetic sweep is a cushion-like toy: two gap/pressure parameters and a dia
 from __future__ import annotations
 
 import io
+import subprocess
+import sys
 from collections.abc import Callable
 
 import numpy as np
@@ -245,6 +247,7 @@ def test_pareto_and_sensitivity_arguments_are_checked(
 def test_display_units_extend_the_verdicts() -> None:
     for unit, shown in SHOWN_UNITS.items():
         assert F.display_unit(unit) == shown
+    assert not set(F.DISPLAY_UNITS) & set(SHOWN_UNITS)  # each unit's choice made once
     assert F.display_unit("m") == (1e3, "mm") and F.display_unit("Pa") == (1e-3, "kPa")
     assert F.display_unit("W") == (1e-3, "kW") and F.display_unit("m/s^2") == (1.0, "m/s²")
     assert F.display_unit("Hz") == (1.0, "Hz") and F.display_unit(None) == (1.0, "")
@@ -268,3 +271,13 @@ def test_the_infeasible_region_is_hatched_on_a_grid() -> None:
                                      ds["status"].values == F.DONE))
     unhatched = (every < 0.2).all(axis=2)[rows, int(w * (0.09 + 0.70 * 3 / 4)):int(w * 0.79)]
     assert unhatched.mean() < 0.2 * right  # negative control: all feasible, no hatching
+
+
+def test_importing_the_sweep_report_stays_light() -> None:
+    """matplotlib and the fitness package (which pulls in the models) load on first use."""
+    code = ("import sys, podsim.report.sweep_figures, podsim.report.sweep_html; "
+            "print(sorted(m for m in ('matplotlib', 'podsim.fitness', 'podsim.sweep') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, timeout=120)
+    assert out.stdout.strip() == "[]"

@@ -31,7 +31,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from podsim.core.errors import ArgumentError, Problem
-from podsim.fitness.verdict import SHOWN_UNITS
 from podsim.report.figures import new_figure, png
 
 if TYPE_CHECKING:
@@ -41,11 +40,11 @@ if TYPE_CHECKING:
 #: ``status`` of a point in the store.
 PENDING, DONE, FAILED = 0, 1, 2
 
-#: SI unit -> (factor, unit as shown) in the sweep's figures and tables: the verdict's
-#: (ratios bare, lengths in mm, powers in kW) and the other units a sweep's columns carry.
-#: A unit not listed is shown as it is.
+#: SI unit -> (factor, unit as shown) in the sweep's figures and tables, for the units the
+#: verdict does not show its own way: :func:`display_unit` reads the verdict's table first
+#: (``podsim.fitness.verdict.SHOWN_UNITS``: ratios bare, lengths in mm, powers in kW), then
+#: this one; a unit in neither is shown as it is.
 DISPLAY_UNITS: dict[str, tuple[float, str]] = {
-    **SHOWN_UNITS,
     "Pa": (1e-3, "kPa"),
     "N": (1e-3, "kN"),
     "N/m": (1e-6, "MN/m"),
@@ -69,10 +68,14 @@ HIGHLIGHT_COLOURS = ("#d62728", "#000000", "#ff7f0e", "#e377c2", "#8c564b", "#7f
 
 
 def display_unit(unit: str | None) -> tuple[float, str]:
-    """(factor, unit as shown) of an SI unit (:data:`DISPLAY_UNITS`; '' for none)."""
+    """(factor, unit as shown) of an SI unit: the verdict's, then :data:`DISPLAY_UNITS`, else
+    the unit itself; (1, '') for none."""
+    # imported here: the fitness package pulls in the models (seconds), a dict does not need it
+    from podsim.fitness.verdict import SHOWN_UNITS
+
     if not unit:
         return 1.0, ""
-    return DISPLAY_UNITS.get(unit, (1.0, unit))
+    return SHOWN_UNITS.get(unit) or DISPLAY_UNITS.get(unit, (1.0, unit))
 
 
 def _label(name: str, unit: str | None) -> str:
