@@ -234,7 +234,8 @@ class FirstOrderIndices(Result):
 
 def sobol_indices(names: Sequence[str], bounds: np.ndarray, Y: np.ndarray, *, seed: int,
                   second_order: bool = False, log: Sequence[bool] | None = None,
-                  confidence: float = 0.95, min_groups: int = MIN_GROUPS) -> SobolIndices:
+                  confidence: float = 0.95, min_groups: int = MIN_GROUPS,
+                  X: np.ndarray | None = None) -> SobolIndices:
     """Sobol' indices of an output over a Saltelli sample (:func:`saltelli_points`).
 
     Saltelli's estimators combine the rows of a group (A, the P mixed rows, B), so a failed
@@ -262,6 +263,10 @@ def sobol_indices(names: Sequence[str], bounds: np.ndarray, Y: np.ndarray, *, se
         Level of the confidence intervals, in (0, 1).
     min_groups : int
         Fewest whole groups accepted after dropping the failed ones.
+    X : numpy.ndarray, optional
+        ``(rows, P)``: the sample itself. Given, its layout is checked (each mixed row is A
+        with one column from B), which catches rows out of order or a sample drawn with the
+        other ``second_order`` setting (the row count alone cannot always tell).
 
     Returns
     -------
@@ -271,8 +276,9 @@ def sobol_indices(names: Sequence[str], bounds: np.ndarray, Y: np.ndarray, *, se
     Raises
     ------
     ArgumentError
-        If ``Y`` is not whole groups of :func:`group_size` rows, fewer than ``min_groups``
-        groups remain, the names or bounds do not match, or ``confidence`` is not in (0, 1).
+        If ``Y`` is not whole groups of :func:`group_size` rows (or ``X`` not Saltelli's
+        layout), fewer than ``min_groups`` groups remain, the names or bounds do not match,
+        or ``confidence`` is not in (0, 1).
     MissingDependency
         If SALib is not installed.
     """
@@ -285,6 +291,8 @@ def sobol_indices(names: Sequence[str], bounds: np.ndarray, Y: np.ndarray, *, se
     if y.ndim != 1 or y.size == 0 or y.size % step:
         raise _bad("Y", y.shape, f"must be whole Saltelli groups of {step} rows "
                    f"({p} parameters{', second order' if second_order else ''})")
+    if X is not None:
+        _check_layout(np.asarray(X, dtype=float), b, y.size, second_order)
     grouped = y.reshape(-1, step)
     ok = np.all(np.isfinite(grouped), axis=1)
     kept = grouped[ok]
@@ -321,6 +329,27 @@ def sobol_indices(names: Sequence[str], bounds: np.ndarray, Y: np.ndarray, *, se
                         ST=np.asarray(si["ST"], dtype=float),
                         ST_conf=np.asarray(si["ST_conf"], dtype=float), S2=s2, S2_conf=s2c,
                         constant=False, **common)
+
+
+def _check_layout(x: np.ndarray, bounds: np.ndarray, rows: int, second_order: bool) -> None:
+    p = len(bounds)
+    step = group_size(p, second_order)
+    if x.shape != (rows, p):
+        raise _bad("X", x.shape, f"must be ({rows}, {p}): one row per output")
+    g = x.reshape(-1, step, p)
+    a, b = g[:, 0], g[:, -1]
+    # Equal up to a round trip through a design file (a few ulps), not merely close.
+    tol = 1e-9 * np.maximum(np.abs(bounds).max(axis=1), bounds[:, 1] - bounds[:, 0])
+    blocks = [(a, b, 1)] + ([(b, a, 1 + p)] if second_order else [])
+    for base, other, first in blocks:
+        for j in range(p):
+            want = base.copy()
+            want[:, j] = other[:, j]
+            if np.any(np.abs(g[:, first + j] - want) > tol):
+                raise _bad("X", f"rows {first + j} of each group of {step}",
+                           "are not Saltelli's layout"
+                           f"{' with' if second_order else ' without'} second order (rows "
+                           "out of order, or sampled with the other second_order setting)")
 
 
 def _symmetric(upper: np.ndarray) -> np.ndarray:
