@@ -71,6 +71,7 @@ def test_one_batch_per_generation_and_progress() -> None:
     assert events[-1].detail == f"best {res.F[res.best, 0]:.6g}"
     assert res.settings["population"] == 8 and res.settings["seed"] == 1
     assert res.settings["variant"] == "DE/best/1/bin" and "differential" in res.algorithm
+    assert res.settings["crossover_rate"] == 0.9
     out = json.loads(json.dumps(res.to_dict()))
     assert out["best"] == res.best and len(out["X"]) == 40
 

@@ -45,8 +45,15 @@ FAILED_VIOLATION = 1e100
 #: Fewest individuals in a population: DE/best/1/bin draws the target and three other
 #: distinct members.
 MIN_POPULATION = 4
-#: Differential evolution's settings (see the module docstring).
-DE_SETTINGS: dict[str, Any] = {"variant": "DE/best/1/bin", "CR": 0.9, "F": 0.8}
+#: Differential evolution's settings (see the module docstring): CR the crossover rate, F
+#: the differential weight.
+DE_SETTINGS: dict[str, Any] = {"variant": "DE/best/1/bin", "crossover_rate": 0.9,
+                               "differential_weight": 0.8}
+#: NSGA-II's settings (pymoo's defaults): binary tournament on rank and crowding, simulated
+#: binary crossover, polynomial mutation (probability 1/P per variable).
+NSGA2_SETTINGS: dict[str, Any] = {"selection": "binary tournament", "crossover": "SBX",
+                                  "crossover_probability": 0.9, "sbx_eta": 15.0,
+                                  "mutation": "polynomial", "mutation_eta": 20.0}
 
 Evaluate = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
 
@@ -55,7 +62,7 @@ def _bad(where: str, value: Any, rule: str) -> ArgumentError:
     return ArgumentError(Problem(where, value, rule))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class OptimizeProblem:
     """What to optimise: parameters, bounds, start point and the batch evaluation.
 
@@ -242,10 +249,13 @@ def _feasible(f: np.ndarray, g: np.ndarray) -> np.ndarray:
 
 def _pymoo() -> dict[str, Any]:
     try:
-        from pymoo.algorithms.moo.nsga2 import NSGA2
+        from pymoo.algorithms.moo.nsga2 import NSGA2, RankAndCrowding, binary_tournament
         from pymoo.algorithms.soo.nonconvex.de import DE
         from pymoo.config import Config
         from pymoo.core.problem import Problem as PymooProblem
+        from pymoo.operators.crossover.sbx import SBX
+        from pymoo.operators.mutation.pm import PM
+        from pymoo.operators.selection.tournament import TournamentSelection
         from pymoo.problems.static import StaticProblem
     except ImportError as exc:
         raise MissingDependency("optimisation needs the pymoo package: pip install "
@@ -253,7 +263,21 @@ def _pymoo() -> dict[str, Any]:
     # pymoo prints a hint to stdout when its compiled modules are missing; a library must
     # not write on the caller's terminal (the results are the same either way).
     Config.warnings["not_compiled"] = False
-    return {"DE": DE, "NSGA2": NSGA2, "Problem": PymooProblem, "Static": StaticProblem}
+    def nsga2(population: int, sampling: np.ndarray) -> Any:
+        # Fresh operators for every run (pymoo's defaults are instances shared between runs):
+        # its defaults, named so the result can say what ran.
+        return NSGA2(pop_size=population, sampling=sampling,
+                     selection=TournamentSelection(func_comp=binary_tournament),
+                     crossover=SBX(eta=NSGA2_SETTINGS["sbx_eta"],
+                                   prob=NSGA2_SETTINGS["crossover_probability"]),
+                     mutation=PM(eta=NSGA2_SETTINGS["mutation_eta"]),
+                     survival=RankAndCrowding())
+
+    def de(population: int, sampling: np.ndarray) -> Any:
+        return DE(pop_size=population, sampling=sampling, variant=DE_SETTINGS["variant"],
+                  CR=DE_SETTINGS["crossover_rate"], F=DE_SETTINGS["differential_weight"])
+
+    return {"DE": de, "NSGA2": nsga2, "Problem": PymooProblem, "Static": StaticProblem}
 
 
 def _start(problem: OptimizeProblem, population: int, seed: int) -> np.ndarray:
@@ -334,14 +358,13 @@ def optimize(problem: OptimizeProblem, *, seed: int, generations: int, populatio
                            n_ieq_constr=problem.n_constr + 1, xl=low, xu=high)
     start = _start(problem, population, seed)
     if problem.n_obj == 1:
-        algorithm = lib["DE"](pop_size=population, sampling=start, **DE_SETTINGS)
+        algorithm = lib["DE"](population, start)
         name = f"differential evolution {DE_SETTINGS['variant']} (pymoo DE)"
         settings: dict[str, Any] = dict(DE_SETTINGS)
     else:
-        algorithm = lib["NSGA2"](pop_size=population, sampling=start)
+        algorithm = lib["NSGA2"](population, start)
         name = "NSGA-II (pymoo NSGA2)"
-        settings = {"crossover": "SBX", "mutation": "polynomial", "selection":
-                    "binary tournament"}
+        settings = dict(NSGA2_SETTINGS)
     settings.update(population=population, generations=generations, seed=seed)
     algorithm.setup(inner, termination=("n_gen", generations), seed=seed)
     xs: list[np.ndarray] = []
@@ -399,5 +422,5 @@ def _detail(n_obj: int, best: np.ndarray, front: int) -> str:
     return f"front of {front} points"
 
 
-__all__ = ["DE_SETTINGS", "FAILED_VIOLATION", "OptimizeProblem", "OptimizeResult", "optimize",
-           "pareto_front"]
+__all__ = ["DE_SETTINGS", "FAILED_VIOLATION", "NSGA2_SETTINGS", "OptimizeProblem",
+           "OptimizeResult", "optimize", "pareto_front"]

@@ -285,6 +285,8 @@ def sobol_indices(names: Sequence[str], bounds: np.ndarray, Y: np.ndarray, *, se
     b, flags = _check_bounds(bounds, log, names)
     seed = _check_seed(seed)
     _check_confidence(confidence)
+    if isinstance(min_groups, bool) or not isinstance(min_groups, int) or min_groups < 2:
+        raise _bad("min_groups", min_groups, "must be a whole number >= 2")
     p = len(b)
     step = group_size(p, second_order)
     y = np.asarray(Y, dtype=float)
