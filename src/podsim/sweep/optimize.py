@@ -15,8 +15,8 @@ The algorithms (pymoo, imported on first use; the ``sweep`` extra):
   feasible point beats an infeasible one; two infeasible points compare by their summed
   violation) handle constraints without a penalty weight to tune. A pattern search from the
   start point would use fewer evaluations on a smooth problem but proposes its points one
-  by one; a genetic algorithm with pymoo's defaults converged an order of magnitude less
-  tightly onto an active constraint for the same evaluations in our trials.
+  by one; a genetic algorithm with pymoo's defaults ended about ten times farther from the
+  optimum of a two-variable problem with an active constraint, for the same evaluations.
 - two objectives: NSGA-II (pymoo's defaults: binary tournament, SBX crossover, polynomial
   mutation), the standard for two or three objectives.
 
@@ -48,7 +48,8 @@ MIN_POPULATION = 4
 #: Differential evolution's settings (see the module docstring): CR the crossover rate, F
 #: the differential weight.
 DE_SETTINGS: dict[str, Any] = {"variant": "DE/best/1/bin", "crossover_rate": 0.9,
-                               "differential_weight": 0.8}
+                               "differential_weight": 0.8,
+                               "mutation": "polynomial, probability 0.1, eta 20 (pymoo's)"}
 #: NSGA-II's settings (pymoo's defaults): binary tournament on rank and crowding, simulated
 #: binary crossover, polynomial mutation (probability 1/P per variable).
 NSGA2_SETTINGS: dict[str, Any] = {"selection": "binary tournament", "crossover": "SBX",
@@ -263,6 +264,7 @@ def _pymoo() -> dict[str, Any]:
     # pymoo prints a hint to stdout when its compiled modules are missing; a library must
     # not write on the caller's terminal (the results are the same either way).
     Config.warnings["not_compiled"] = False
+
     def nsga2(population: int, sampling: np.ndarray) -> Any:
         # Fresh operators for every run (pymoo's defaults are instances shared between runs):
         # its defaults, named so the result can say what ran.

@@ -17,6 +17,25 @@ same variance share that :func:`sobol_indices` estimates, so the two rank parame
 scale; it is a few FFTs per parameter where the delta measure's kernel density estimates
 grow with the square of the sample; and it comes with a bias correction for small samples.
 
+The Saltelli estimators (SALib's, on the output standardised to zero mean and unit variance):
+with ``A`` and ``B`` two independent base samples of ``N`` points and ``AB_j`` the matrix A
+with its column j taken from B::
+
+    V     = var(f(A), f(B))                                  (both halves pooled)
+    S1_j  = mean( f(B) (f(AB_j) - f(A)) ) / V                (Saltelli et al. 2010)
+    ST_j  = mean( (f(A) - f(AB_j))^2 ) / (2 V)               (Jansen 1999)
+
+and ``S2`` by Saltelli 2002 from the extra matrices ``BA_j``. Each confidence interval is
+``z * std`` of the estimate over 100 bootstrap resamples of the groups, ``z`` the normal
+quantile of the level: a 95 % interval is about two standard errors of an i.i.d. sample, so
+it overstates the error of the scrambled Sobol' sequence, which converges faster.
+
+References: I. M. Sobol' (2001), Math. Comput. Simul. 55, 271-280; A. Saltelli (2002),
+Comput. Phys. Commun. 145, 280-297; M. J. W. Jansen (1999), Comput. Phys. Commun. 117,
+35-43; A. Saltelli et al. (2010), Comput. Phys. Commun. 181,
+259-270; S. Tarantola, D. Gatelli, T. Mara (2006), Reliab. Eng. Syst. Saf. 91, 717-727;
+J.-Y. Tissot, C. Prieur (2012), Reliab. Eng. Syst. Saf. 107, 205-213.
+
 The indices describe the output's variance over the sampled distribution: uniform over each
 parameter's range, or over its logarithm for a log-scale parameter. They change with the
 ranges; a result keeps the bounds it refers to. Failed points (NaN or infinite output) cannot
