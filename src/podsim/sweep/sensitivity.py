@@ -32,9 +32,9 @@ it overstates the error of the scrambled Sobol' sequence, which converges faster
 
 References: I. M. Sobol' (2001), Math. Comput. Simul. 55, 271-280; A. Saltelli (2002),
 Comput. Phys. Commun. 145, 280-297; M. J. W. Jansen (1999), Comput. Phys. Commun. 117,
-35-43; A. Saltelli et al. (2010), Comput. Phys. Commun. 181,
-259-270; S. Tarantola, D. Gatelli, T. Mara (2006), Reliab. Eng. Syst. Saf. 91, 717-727;
-J.-Y. Tissot, C. Prieur (2012), Reliab. Eng. Syst. Saf. 107, 205-213.
+35-43; A. Saltelli et al. (2010), Comput. Phys. Commun. 181, 259-270; S. Tarantola,
+D. Gatelli, T. Mara (2006), Reliab. Eng. Syst. Saf. 91, 717-727; J.-Y. Tissot, C. Prieur
+(2012), Reliab. Eng. Syst. Saf. 107, 205-213.
 
 The indices describe the output's variance over the sampled distribution: uniform over each
 parameter's range, or over its logarithm for a log-scale parameter. They change with the
