@@ -101,6 +101,30 @@ def test_integer_and_log_parameters() -> None:
     assert abs(math.log10(res.x_best[1]) - 1.0) < 0.01
 
 
+def test_a_stopped_run_replays_from_stored_values() -> None:
+    store: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+    misses: list[int] = []
+
+    def stored(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        new = [row for row in x if row.tobytes() not in store]
+        misses.append(len(new))
+        if new:
+            f, g = bowl(np.array(new))
+            store.update({row.tobytes(): (f[i], g[i]) for i, row in enumerate(new)})
+        return (np.array([store[row.tobytes()][0] for row in x]),
+                np.array([store[row.tobytes()][1] for row in x]))
+
+    problem = OptimizeProblem(("a", "b"), np.array([[0.0, 1.0], [0.0, 1.0]]),
+                              np.array([0.9, 0.9]), stored)
+    optimize(problem, seed=5, generations=4, population=6)  # "stopped" after 4
+    misses.clear()
+    res = optimize(problem, seed=5, generations=7, population=6)
+    assert misses[:4] == [0, 0, 0, 0] and sum(misses[4:]) > 0
+    fresh = optimize(OptimizeProblem(("a", "b"), problem.bounds, problem.x0, bowl), seed=5,
+                     generations=7, population=6)
+    assert np.array_equal(res.X, fresh.X) and np.array_equal(res.F, fresh.F)
+
+
 def test_nothing_feasible_gives_no_best() -> None:
     def broken(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return np.full((len(x), 2), np.nan), np.zeros((len(x), 1))

@@ -23,7 +23,9 @@ The algorithms (pymoo, imported on first use; the ``sweep`` extra):
 Both start from a population holding the start point ``x0`` and a Latin hypercube over the
 bounds for the rest. For expensive evaluations use a small population (10 to 30) and few
 generations; the evaluations are ``population x generations``. The same seed gives the same
-result, bit for bit.
+result, bit for bit: the points proposed depend only on the seed and the values returned so
+far, so an ``evaluate`` that returns the stored values of points already run (looked up by
+their exact values) replays a stopped optimisation up to where it stopped, then continues.
 """
 
 from __future__ import annotations
