@@ -392,7 +392,9 @@ def first_order_indices(names: Sequence[str], bounds: np.ndarray, X: np.ndarray,
     Use it on a sweep already run with a Latin hypercube, Sobol' or random sample; for total
     indices (interactions) run a Saltelli sample and :func:`sobol_indices`. The method orders
     the rows along each parameter, so it depends only on the ranks of each column (a log
-    scale changes nothing); a grid with few levels per parameter suits it poorly (many ties).
+    scale changes nothing). A parameter with few distinct values (an integer count, a grid's
+    levels) makes steps along the reordered output whose harmonics reach beyond the ten
+    summed: with 2 to 5 values its S1 came out 0.02 to 0.03 low in trials (2000 rows).
     Rows whose output failed (NaN or infinite) are dropped and counted.
 
     Parameters
