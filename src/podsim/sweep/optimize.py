@@ -72,7 +72,9 @@ class OptimizeProblem:
     ``evaluate(X)`` takes ``X`` of shape ``(n, P)`` (physical values, integer parameters
     already rounded) and returns ``(F, G)``: ``F`` ``(n, n_obj)`` objectives to minimise and
     ``G`` ``(n, n_constr)`` constraints, satisfied where ``G <= 0``. A row with any NaN or
-    infinite entry in ``F`` or ``G`` is a failed evaluation: infeasible, never chosen.
+    infinite entry in ``F`` or ``G`` is a failed evaluation: infeasible, never chosen. An
+    exception raised by ``evaluate`` stops the run and reaches the caller (nothing is
+    returned), so a point's own failure should come back as NaN instead.
 
     ``log`` marks parameters searched on the logarithm of their range (positive bounds; for
     values spanning decades), ``integer`` those that take whole values (rounded before each
