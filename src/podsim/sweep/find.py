@@ -1,7 +1,7 @@
 """``podsim optimize``: the best design under the spec's constraints, searched from the base
 design, then judged by the full ``podsim check``.
 
-The search (:func:`podsim.sweep.optimize.optimize`: pymoo's genetic algorithm for one
+The search (:func:`podsim.sweep.optimize.optimize`: pymoo's differential evolution for one
 objective, NSGA-II for two) varies the spec's range parameters between their bounds, starting
 from the base design's own values; each generation's designs are measured on the executor as
 a sweep's points are (:func:`~podsim.sweep.evaluate.evaluate_point`), so the objectives and
@@ -173,9 +173,12 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
     if len(spec.objectives) not in (1, 2):
         raise ArgumentError(Problem("objective", len(spec.objectives), "an optimisation "
                                     "needs one objective (or two for a Pareto front)"))
-    for name, value in (("generations", generations), ("population", population)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-            raise ArgumentError(Problem(name, value, "must be a whole number >= 1"))
+    from podsim.sweep.optimize import MIN_POPULATION
+
+    for name, value, least in (("generations", generations, 1),
+                               ("population", population, MIN_POPULATION)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < least:
+            raise ArgumentError(Problem(name, value, f"must be a whole number >= {least}"))
     folder = check_folder(out, "--out")
     bounds, start = _problem_inputs(spec)
     ev = _Evaluator(spec, executor)

@@ -192,6 +192,9 @@ def _sections(summary: SweepSummary, ds: xr.Dataset, spec: SweepSpec) -> list[Se
             [_table("Indices per measure, largest first", ["measure", "parameter", "S1",
                                                            "ST"], rows,
                     [False, False, True, True])], figs))
+    else:
+        out.append(Section("Which parameters matter", [
+            f"No sensitivity indices: {summary.sensitivity_method}."]))
     # -- response surfaces over the two most influential parameters
     ranges = [p.name for p in spec.parameters if p.kind == "range" or p.kind == "values"]
     if len(ranges) >= 2 and summary.done:
@@ -258,8 +261,7 @@ def write_report(directory: str | os.PathLike[str], spec: SweepSpec) -> SweepSum
     SweepSummary
     """
     from podsim.core.files import write_file
-    from podsim.report.sweep_html import Answer, SweepPage, render_sweep_html, \
-        render_sweep_markdown
+    from podsim.report.sweep_html import Answer, SweepPage, render_sweep_html, render_sweep_markdown
     from podsim.sweep.store import open_store
 
     folder = Path(directory)
@@ -301,8 +303,13 @@ def write_optimize_report(folder: Path, spec: SweepSpec, rep: OptimizeReport,
 
     from podsim.core.files import write_file
     from podsim.report import sweep_figures as sf
-    from podsim.report.sweep_html import Answer, Section, SweepPage, render_sweep_html, \
-        render_sweep_markdown
+    from podsim.report.sweep_html import (
+        Answer,
+        Section,
+        SweepPage,
+        render_sweep_html,
+        render_sweep_markdown,
+    )
 
     n = len(ev.X)
     X = np.asarray(ev.X) if n else np.empty((0, len(spec.parameters)))

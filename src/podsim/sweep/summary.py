@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from podsim.core.errors import ArgumentError
 from podsim.core.results import Result, note
 from podsim.sweep.measures import MEASURES, constraint_names, margin_name
 
@@ -162,6 +163,8 @@ def sensitivity(ds: xr.Dataset, spec: SweepSpec) -> tuple[list[Ranked], str]:
     bounds = np.asarray([[p.low, p.high] for p in params])
     x = np.column_stack([np.asarray(ds[n].values, dtype=float) for n in names])
     out: list[Ranked] = []
+    skipped: list[str] = []
+    dropped: dict[str, int] = {}
     measures = [m for m in _scalars(ds) if m not in ("feasible", "touchdown")]
     measures.sort(key=lambda m: (KEY_MEASURES.index(m) if m in KEY_MEASURES
                                  else len(KEY_MEASURES), m))
@@ -172,24 +175,30 @@ def sensitivity(ds: xr.Dataset, spec: SweepSpec) -> tuple[list[Ranked], str]:
             continue
         try:
             if spec.method == "saltelli" and len(cols) == len(spec.parameters):
-                res = sens.sobol_indices(names, bounds, y, seed=spec.seed,
+                res = sens.sobol_indices(names, bounds, y, seed=spec.seed, X=x,
                                          log=[p.scale == "log" for p in params])
+                dropped[m] = res.groups_dropped
                 rows = [Ranked(m, n, float(res.S1[j]), float(res.ST[j]),
                                float(res.S1_conf[j]), float(res.ST_conf[j]))
                         for j, n in enumerate(names)]
             else:
                 res1 = sens.first_order_indices(names, bounds, x, y, seed=spec.seed)
-                rows = [Ranked(m, n, float(res1.S1[j]), None) for j, n in enumerate(names)]
-        except Exception as exc:  # too few valid points for this measure: say so, go on
-            from podsim.core.errors import PodsimError
-
-            if not isinstance(exc, PodsimError):
-                raise
+                dropped[m] = res1.rows_dropped
+                rows = [Ranked(m, n, float(res1.S1[j]), None, float(res1.S1_conf[j]))
+                        for j, n in enumerate(names)]
+        except ArgumentError as exc:  # too few valid points for this measure: say why
+            skipped.append(f"{m}: {exc.problems[0].rule}")
             continue
         rows.sort(key=lambda r: -(r.total if r.total is not None else r.first_order))
         out += rows
     method = ("Sobol' indices (Saltelli sample, SALib), bootstrap 95 % intervals"
               if spec.method == "saltelli" else "first-order indices by RBD-FAST (SALib)")
+    if skipped and not out:
+        method = f"none: {skipped[0]}"
+    lost = max(dropped.values(), default=0)
+    if lost:
+        unit = "Saltelli groups" if spec.method == "saltelli" else "points"
+        method += f"; up to {lost} {unit} with a failed point left out of each measure's"
     return out, method
 
 

@@ -1,0 +1,221 @@
+"""``podsim sweep`` and ``podsim optimize`` end to end, on the pod's own point function.
+
+The executor and store behaviour under failures is tested on cheap point functions in
+test_sweep_executors.py and test_sweep_kill_resume.py; here the same properties are shown on
+real pod points through the command line: Dask against the local pool point by point, a
+SIGKILL of ``podsim sweep run`` then ``podsim sweep resume`` against an uninterrupted run, a
+point whose design cannot be built recorded with its error, the report and the best designs.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from clirun import ENV, podsim
+
+import podsim as ps
+
+#: industrial-pod-v1: its points cost ~0.2 s (trim) each. The eds_share range reaches
+#: designs whose arrays no longer fit the body: those points fail, on purpose.
+SPEC = """
+name = "cli-test"
+design = "industrial-pod-v1"
+measures = ["trim"]
+constraints = ["load_reserve", "drag_power", "tube_clearance"]
+block = {block}
+[sample]
+method = "lhs"
+points = {points}
+seed = 11
+[[parameter]]
+path = "cushions.pad.inlet_diameter"
+low = "70 mm"
+high = "130 mm"
+[[parameter]]
+path = "magnets.eds_share"
+low = 0.15
+high = 0.6
+[[objective]]
+measure = "compressor_power"
+sense = "min"
+"""
+
+#: Variables whose values depend on where and when a point ran, not on what it is.
+TIMING = ("seconds",)
+
+
+def _spec(tmp: Path, points: int = 12, block: int = 4) -> Path:
+    path = tmp / f"spec-{points}-{block}.toml"
+    path.write_text(SPEC.format(points=points, block=block))
+    return path
+
+
+def _open(folder: Path) -> object:
+    from podsim.sweep.store import open_store
+
+    return open_store(folder).dataset()
+
+
+def _assert_same(a: object, b: object) -> None:
+    """Every stored value equal, bit for bit (NaN where NaN), timing left out."""
+    import xarray as xr
+
+    assert isinstance(a, xr.Dataset) and isinstance(b, xr.Dataset)
+    assert set(a.data_vars) == set(b.data_vars)
+    for name in a.data_vars:
+        if name in TIMING:
+            continue
+        x, y = a[name].values, b[name].values
+        if x.dtype.kind == "f":
+            assert np.array_equal(x, y, equal_nan=True), name
+        else:
+            assert (x == y).all(), name
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    tmp = tmp_path_factory.mktemp("sweep")
+    done = podsim("sweep", "run", str(_spec(tmp)), "--out", str(tmp / "run"))
+    assert done.returncode == 0, done.stderr
+    return tmp / "run"
+
+
+def test_the_answer_comes_first_and_the_report_is_written(uninterrupted: Path) -> None:
+    summary = json.loads((uninterrupted / "summary.json").read_text())
+    first = summary["answer"][0]
+    assert "pass every constraint" in first or first.startswith("FAIL")
+    assert summary["total"] == 12 and summary["done"] + summary["failed"] == 12
+    for name in ("report.html", "report.md", "spec.toml", "design.toml"):
+        assert (uninterrupted / name).is_file()
+    html = (uninterrupted / "report.html").read_text()
+    assert "Feasible region" in html and "src=\"data:image/png;base64," in html
+
+
+def test_a_failed_point_keeps_its_whole_error(uninterrupted: Path) -> None:
+    ds = _open(uninterrupted)
+    failed = np.asarray(ds["status"].values) == 2  # type: ignore[attr-defined]
+    assert failed.any(), "the eds_share range was chosen to reach designs that do not fit"
+    for message in np.asarray(ds["error"].values)[failed]:  # type: ignore[attr-defined]
+        assert str(message).startswith("DesignError: ") and "magnet array" in str(message)
+    share = np.asarray(ds["magnets_eds_share"].values)  # type: ignore[attr-defined]
+    assert share[failed].min() > share[~failed].max()  # only the large shares fail
+
+
+def test_best_designs_are_files_that_load_and_are_feasible(uninterrupted: Path) -> None:
+    summary = json.loads((uninterrupted / "summary.json").read_text())
+    ds = _open(uninterrupted)
+    best = summary["best"]
+    assert best, "some designs of this range pass"
+    powers = [b["objectives"]["compressor_power"] for b in best]
+    assert powers == sorted(powers)
+    for b in best:
+        design = ps.load(uninterrupted / b["file"])
+        assert design.cushions.pad.inlet_diameter == pytest.approx(  # type: ignore[union-attr]
+            float(ds["inlet_diameter"].values[b["point"]]), rel=1e-15)  # type: ignore[attr-defined]
+        assert float(ds["feasible"].values[b["point"]]) == 1.0  # type: ignore[attr-defined]
+
+
+def test_status_and_report_again(uninterrupted: Path) -> None:
+    done = podsim("sweep", "status", str(uninterrupted), "--json")
+    assert done.returncode == 0, done.stderr
+    status = json.loads(done.stdout)
+    assert status["pending"] == 0 and status["done"] + status["failed"] == 12
+    text = podsim("sweep", "status", str(uninterrupted))
+    assert text.stdout.startswith("finished: ")
+    before = (uninterrupted / "report.html").read_bytes()
+    again = podsim("sweep", "report", str(uninterrupted))
+    assert again.returncode == 0, again.stderr
+    assert (uninterrupted / "report.html").read_bytes() == before  # from the stored results
+
+
+def test_dask_localcluster_gives_the_local_pools_results(uninterrupted: Path,
+                                                         tmp_path: Path) -> None:
+    done = podsim("sweep", "run", str(_spec(tmp_path)), "--out", str(tmp_path / "dask"),
+                  "--dask", "--workers", "2")
+    assert done.returncode == 0, done.stderr
+    _assert_same(_open(uninterrupted), _open(tmp_path / "dask"))
+    runs = json.loads(podsim("sweep", "status", str(tmp_path / "dask"), "--json").stdout)
+    assert runs["runs"][0]["executor"] == "dask"
+
+
+def _group_alive(group: int) -> bool:
+    try:
+        os.killpg(group, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+def test_sigkill_then_resume_equals_the_uninterrupted_run(uninterrupted: Path,
+                                                          tmp_path: Path) -> None:
+    folder = tmp_path / "killed"
+    proc = subprocess.Popen([sys.executable, "-m", "podsim", "sweep", "run",
+                             str(_spec(tmp_path, block=2)), "--out", str(folder), "--workers",
+                             "2"], env=ENV, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.monotonic() + 240
+    done = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.3)
+        if (folder / "sweep.zarr").exists():
+            status = podsim("sweep", "status", str(folder), "--json")
+            if status.returncode == 0:
+                done = json.loads(status.stdout)["done"]
+                if done >= 2:
+                    break
+    assert proc.poll() is None, "the sweep ended before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)  # the command and its worker processes
+    proc.wait(30)
+    while _group_alive(proc.pid):
+        time.sleep(0.1)
+    killed = json.loads(podsim("sweep", "status", str(folder), "--json").stdout)
+    assert killed["pending"] > 0 and killed["done"] >= done
+    kept = _open(folder)
+    resumed = podsim("sweep", "resume", str(folder))
+    assert resumed.returncode == 0, resumed.stderr
+    after = _open(folder)
+    _assert_same(_open(uninterrupted), after)
+    # the points finished before the kill were not computed again: same compute times
+    was = np.asarray(kept["status"].values) != 0  # type: ignore[attr-defined]
+    assert np.array_equal(np.asarray(kept["seconds"].values)[was],  # type: ignore[attr-defined]
+                          np.asarray(after["seconds"].values)[was])  # type: ignore[attr-defined]
+
+
+def test_bad_spec_names_the_entry_and_leaves_nothing(tmp_path: Path) -> None:
+    spec = tmp_path / "bad.toml"
+    spec.write_text(SPEC.format(points=8, block=4).replace('low = "70 mm"', 'low = "70 kPa"'))
+    done = podsim("sweep", "run", str(spec), "--out", str(tmp_path / "out"))
+    assert done.returncode == 2
+    assert "parameter[0].low" in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "out").exists()
+    missing = podsim("sweep", "status", str(tmp_path / "nowhere"))
+    assert missing.returncode == 2 and "Traceback" not in missing.stderr
+
+
+def test_optimize_writes_a_design_and_judges_it(tmp_path: Path) -> None:
+    spec = tmp_path / "opt.toml"
+    spec.write_text(SPEC.format(points=8, block=4).replace("high = 0.6", "high = 0.45"))
+    done = podsim("optimize", str(spec), "--out", str(tmp_path / "opt"), "--generations", "2",
+                  "--population", "4", "--no-check", "--json")
+    assert done.returncode == 0, done.stderr
+    rep = json.loads(done.stdout)
+    assert rep["evaluations"] == 8 and len(rep["chosen"]) == 1
+    chosen = rep["chosen"][0]
+    design = ps.load(tmp_path / "opt" / chosen["file"])
+    assert design.cushions.pad.inlet_diameter == pytest.approx(  # type: ignore[union-attr]
+        chosen["values"]["inlet_diameter"], rel=1e-15)
+    # the chosen design is the best feasible evaluation the search made
+    import xarray as xr
+
+    ev = xr.open_dataset(tmp_path / "opt" / "evaluations.nc")
+    ok = (ev["status"].values == 1) & (ev["feasible"].values == 1.0)
+    assert chosen["objectives"]["compressor_power"] == ev["compressor_power"].values[ok].min()
+    assert (tmp_path / "opt" / "report.html").is_file()
