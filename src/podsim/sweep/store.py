@@ -532,8 +532,10 @@ class Store:
                       seconds=float(np.nansum(finished)), runs=tuple(self.runs()))
 
     def runs(self) -> list[dict[str, Any]]:
-        """The runs recorded so far, oldest first."""
-        return list(json.loads(str(self._group.attrs.get("runs", "[]"))))
+        """The runs recorded so far, oldest first (read from disk: another process may have
+        run the sweep since this store was opened)."""
+        group = _zarr().open_group(str(self.path), mode="r", zarr_format=3)
+        return list(json.loads(str(group.attrs.get("runs", "[]"))))
 
     def record_run(self, entry: Mapping[str, Any], index: int | None = None) -> int:
         """Add a run's entry to the ``runs`` attribute, or replace entry ``index``.
@@ -556,7 +558,8 @@ class Store:
             index = len(runs) - 1
         else:
             runs[index] = dict(entry)
-        self._group.attrs.update({"runs": json.dumps(runs)})
+        group = _zarr().open_group(str(self.path), mode="r+", zarr_format=3)
+        group.attrs.update({"runs": json.dumps(runs)})
         return index
 
     @contextlib.contextmanager
