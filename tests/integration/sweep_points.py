@@ -1,5 +1,6 @@
-"""Point functions for the sweep executor and runner tests: module level, so the worker
-processes (spawned, with this folder on their path) can import them."""
+"""Point functions for the sweep executor and runner tests, module level so that the worker
+processes (spawned with this process's path, which holds this folder) can import them; and
+the tests' layout and plain-loop reference."""
 
 from __future__ import annotations
 
@@ -11,9 +12,22 @@ from pathlib import Path
 import numpy as np
 from scipy import linalg
 from scipy.integrate import solve_ivp
+from threadpoolctl import threadpool_limits
+
+from podsim.sweep.store import Layout, Store, Variable
 
 #: Modes of :func:`physics`.
 MODES = 4
+
+#: The measures of :func:`physics` as a sweep stores them.
+LAYOUT = Layout(
+    parameters=tuple(Variable(n, "1", f"coefficient {n}", "parameter") for n in "abc"),
+    measures=(Variable("eig_real", "1", "real parts", "measure", dims=("mode",)),
+              Variable("eig_imag", "1", "imaginary parts", "measure", dims=("mode",)),
+              Variable("peak", "m", "late peak", "measure"),
+              Variable("settle", "m", "final amplitude", "measure")),
+    coords={"mode": list(range(MODES))})
+MEASURES = [v.name for v in LAYOUT.measures]
 
 
 def physics(x: np.ndarray) -> dict[str, object]:
@@ -54,13 +68,15 @@ def faulty(x: np.ndarray, raise_at: float = -1.0, die_at: float = -1.0,
     return physics(x)
 
 
-def logged(x: np.ndarray, log: str, delay: float = 0.0) -> dict[str, object]:
-    """:func:`physics` after ``delay`` seconds, appending ``x[0]`` (exactly, as its hex) and the
-    process id to the file ``log`` (one short line per call: an append of one write)."""
+def logged(x: np.ndarray, log: str, delay: float = 0.0,
+           raise_at: float = -1.0) -> dict[str, object]:
+    """:func:`faulty` (raising where ``x[0] == raise_at``) after ``delay`` seconds, appending
+    ``x[0]`` (exactly, as its hex) and the process id to the file ``log`` first (one short
+    line per call, one append)."""
     time.sleep(delay)
     with Path(log).open("a", encoding="utf-8") as fh:
         fh.write(f"{float(x[0]).hex()} {os.getpid()}\n")
-    return physics(x)
+    return faulty(x, raise_at=raise_at)
 
 
 def calls(log: str | Path) -> list[float]:
@@ -69,3 +85,36 @@ def calls(log: str | Path) -> list[float]:
     if not path.exists():
         return []
     return [float.fromhex(line.split()[0]) for line in path.read_text().splitlines()]
+
+
+def misbehaving(x: np.ndarray) -> object:
+    """By x[0]: a list (not a mapping) below 0.15, a text value below 0.25, an array of the
+    wrong shape below 0.35, else :func:`physics`."""
+    if x[0] < 0.15:
+        return [1.0]
+    if x[0] < 0.25:
+        return {"peak": "high"}
+    if x[0] < 0.35:
+        return {"eig_real": np.zeros(2)}
+    return physics(x)
+
+
+def reference(X: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`physics` at every row of ``X`` by a plain loop in this process (one BLAS
+    thread, as in the workers)."""
+    out = {v.name: np.full((X.shape[0], *LAYOUT.shape(v)), np.nan) for v in LAYOUT.measures}
+    with threadpool_limits(limits=1):
+        for i, x in enumerate(X):
+            for name, value in physics(x).items():
+                out[name][i] = value
+    return out
+
+
+def assert_points_equal(store: Store, expected: dict[str, np.ndarray],
+                        points: np.ndarray) -> None:
+    """Every measure of ``points`` in ``store`` equals ``expected`` bit for bit (NaN where
+    it has NaN)."""
+    ds = store.dataset()
+    for name in MEASURES:
+        assert np.array_equal(ds[name].values[points], expected[name][points],
+                              equal_nan=True), name

@@ -213,7 +213,7 @@ class _Executor(Generic[K]):
             died = False
             for future in self._wait(list(flight)):
                 key, X = flight.pop(future)
-                results, death = self._outcome(future)
+                results, _ = self._outcome(future)
                 if results is None:
                     suspects.append((key, X))
                     died = True
