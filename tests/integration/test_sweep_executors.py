@@ -97,11 +97,12 @@ def test_a_function_that_cannot_reach_the_workers_is_refused(tmp_path: Path) -> 
     assert store.status().pending == 4 and store.runs() == []
 
 
-def test_bad_returns_fail_their_point_with_a_clear_message(tmp_path: Path) -> None:
+def test_bad_returns_fail_their_point_with_a_clear_message(tmp_path: Path,
+                                                          dask: DaskExecutor) -> None:
     X = _sample(4, seed=1)
     X[:, 0] = [0.1, 0.2, 0.3, 0.4]
     store = create_store(tmp_path / "s", X, LAYOUT, {}, block=4)
-    status = run(store, sweep_points.misbehaving, LocalExecutor(1))
+    status = run(store, sweep_points.misbehaving, dask)
     assert (status.done, status.failed) == (1, 3)
     errors = store.dataset()["error"].values
     assert errors[0] == ("TypeError: the point function returned list, not a mapping of "

@@ -134,15 +134,17 @@ class _Stop:
             raise KeyboardInterrupt
 
 
-def test_ctrl_c_stops_the_workers_keeps_what_was_written_and_resume_finishes(
-        tmp_path: Path) -> None:
-    n = 32
+def test_ctrl_c_then_resume_then_retry(tmp_path: Path) -> None:
+    """Ctrl-C stops the workers and keeps what was written; a resume computes only the pending
+    points (one of them fails); a run with nothing pending computes nothing; a retry computes
+    only the failed point."""
+    n = 24
     X = _sample(n, seed=3)
     store = create_store(tmp_path / "s", X, LAYOUT, {}, block=4)
     log = tmp_path / "calls.log"
     func = functools.partial(sweep_points.logged, log=str(log), delay=0.02)
     with pytest.raises(KeyboardInterrupt):
-        run(store, func, LocalExecutor(2), progress=_Stop(after=8))
+        run(store, func, LocalExecutor(2), progress=_Stop(after=4))
     workers = {int(line.split()[1]) for line in log.read_text().splitlines()}
     assert workers  # one or both, as fast as they started
     for pid in workers:  # stopped and reaped
@@ -150,40 +152,31 @@ def test_ctrl_c_stops_the_workers_keeps_what_was_written_and_resume_finishes(
             os.kill(pid, 0)
     status = store.status()
     finished = np.flatnonzero(store.dataset()["status"].values == DONE)
-    assert 8 <= status.done == finished.size < n
+    assert 4 <= status.done == finished.size < n - 4
     expected = reference(X)
     assert_points_equal(store, expected, finished)
     assert status.runs[0]["outcome"] == "interrupted"
 
-    before = len(sweep_points.calls(log))
-    resumed = run(store, functools.partial(sweep_points.logged, log=str(log)),
-                  LocalExecutor(2))
-    again = _indices(X, sweep_points.calls(log)[before:])
-    assert sorted(again) == sorted(set(range(n)) - set(finished.tolist()))
-    assert resumed.finished and resumed.done == n
-    assert_points_equal(store, expected, np.arange(n))
-
-
-def test_resume_computes_only_pending_points_and_retry_recomputes_failed_ones(
-        tmp_path: Path) -> None:
-    n = 12
-    X = _sample(n, seed=4)
-    store = create_store(tmp_path / "s", X, LAYOUT, {}, block=4)
-    log = tmp_path / "calls.log"
+    pending = sorted(set(range(n)) - set(finished.tolist()))
+    failing_point = pending[-1]
     with LocalExecutor(2) as executor:
-        failing = functools.partial(sweep_points.logged, log=str(log), raise_at=X[6, 0])
-        first = run(store, failing, executor)
-        assert (first.done, first.failed) == (11, 1) and first.errors[0][0] == 6
-        assert sorted(_indices(X, sweep_points.calls(log))) == list(range(n))
+        before = len(sweep_points.calls(log))
+        failing = functools.partial(sweep_points.logged, log=str(log),
+                                    raise_at=X[failing_point, 0])
+        resumed = run(store, failing, executor)
+        assert sorted(_indices(X, sweep_points.calls(log)[before:])) == pending
+        assert (resumed.done, resumed.failed, resumed.pending) == (n - 1, 1, 0)
+        assert resumed.errors[0][0] == failing_point and resumed.finished
 
         working = functools.partial(sweep_points.logged, log=str(log))
+        before = len(sweep_points.calls(log))
         again = run(store, working, executor)  # nothing pending: nothing computed
-        assert len(sweep_points.calls(log)) == n
-        assert (again.done, again.failed) == (11, 1) and len(again.runs) == 1
+        assert len(sweep_points.calls(log)) == before and len(again.runs) == 2
 
         retried = run(store, working, executor, retry_failed=True)
-        assert _indices(X, sweep_points.calls(log)[n:]) == [6]
+        assert _indices(X, sweep_points.calls(log)[before:]) == [failing_point]
         assert (retried.done, retried.failed, retried.pending) == (n, 0, 0)
-        assert store.dataset()["error"].values[6] == ""
-        assert_points_equal(store, reference(X), np.arange(n))
-        assert [r["retry_failed"] for r in retried.runs] == [False, True]
+    assert store.dataset()["error"].values[failing_point] == ""
+    assert_points_equal(store, expected, np.arange(n))
+    assert [r["retry_failed"] for r in retried.runs] == [False, False, True]
+    assert [r["outcome"] for r in retried.runs] == ["interrupted", "finished", "finished"]

@@ -59,8 +59,9 @@ def test_round_trip_layout_and_attributes_on_disk(tmp_path: Path) -> None:
     assert ds["freq"].dtype == np.float64 and np.isnan(ds["freq"].values).all()
     assert ds["status"].dtype == np.int8 and not ds["status"].values.any()
     assert set(ds["error"].values.tolist()) == {""}
-    for name in ("gap", "peak", "freq", "status", "error", "seconds"):
+    for name in ("peak", "freq", "status", "error", "seconds"):
         assert ds[name].encoding["chunks"][0] == 4  # one chunk per block
+    assert ds["gap"].encoding["chunks"] == (10,)  # written once: one chunk
     assert ds.attrs["podsim"] == "0.1.0" and ds.attrs["seed"] == 3
     assert ds.attrs["block"] == 4 and ds.attrs["sweep_format"] == 1
     assert ds.attrs["parameters"] == ["gap", "mass"]

@@ -15,14 +15,17 @@ definition, say). The dataset, as xarray opens it:
   variable order (``parameters``, ``measures``) and ``runs`` (JSON: one entry per run or
   resume with its executor, workers, start, end and outcome).
 
-Every variable is chunked along ``point`` by the block size, and a block's results are written
-as whole chunks, the measures first and ``status`` last. Zarr's local store writes each chunk
+The results (measures, status, error, seconds) are chunked along ``point`` by the block size
+(the parameters, written once, are one chunk each), and a block's results are written as
+whole chunks, the measures first and ``status`` last. Zarr's local store writes each chunk
 file through a temporary file renamed into place, so a process killed at any moment leaves
 every chunk old or new: a point whose status is 1 is complete, every other point is computed
 again on resume. Only one process writes (the runner holds a lock on the store while it runs).
 
-The writes go through zarr's arrays, all the chunks of one block at once (xarray's region
-writes cost five times as much per block, and the block's order could not be kept).
+The writes go through zarr's arrays, all the chunks of one block but ``status`` at once, then
+``status`` (xarray's region writes cost five times as much per block). Zarr spends about a
+millisecond of CPU per chunk written or read, so the block size sets the cost of a sweep's
+bookkeeping: a few hundred blocks is cheap, tens of thousands is not.
 """
 
 from __future__ import annotations
@@ -360,7 +363,9 @@ def _write_new(zarr: Any, path: Path, X: np.ndarray, layout: Layout,
                                   fill_value=fill, dimension_names=dims,
                                   attributes=dict(var_attrs))
 
-    array("point", ("point",), (n,), np.int64, 0, (block,),
+    # The parameters and the point coordinate are written once and always read whole: one
+    # chunk each (a chunk per block would cost zarr's per-chunk overhead for nothing).
+    array("point", ("point",), (n,), np.int64, 0, (n,),
           {"description": "index of the point in the sample"})[:] = np.arange(n)
     for dim, values in layout.coords.items():
         found = _coord_values(dim, values)
@@ -368,7 +373,7 @@ def _write_new(zarr: Any, path: Path, X: np.ndarray, layout: Layout,
         array(dim, (dim,), found.shape, str if text else found.dtype, "" if text else 0,
               found.shape, {})[:] = found
     for j, var in enumerate(layout.parameters):
-        array(var.name, ("point",), (n,), np.float64, np.nan, (block,),
+        array(var.name, ("point",), (n,), np.float64, np.nan, (n,),
               {"role": "parameter", "units": var.units, "description": var.description,
                **var.attrs})[:] = X[:, j]
     for var in layout.measures:
@@ -457,6 +462,7 @@ class Store:
         self._arrays = {name: group[name] for name in
                         [*(v.name for v in layout.measures), "status", "error", "seconds"]}
         self.size = int(group["status"].shape[0])
+        self._shapes = {v.name: layout.shape(v) for v in layout.measures}
 
     @property
     def path(self) -> Path:
@@ -637,9 +643,12 @@ class Store:
         done = failed = 0
         for k, result in zip(local, results, strict=True):
             message = result.message or self._misfit(result.values)
-            for var in self.layout.measures:
-                value = result.values.get(var.name) if not message else None
-                chunks[var.name][k] = np.nan if value is None else value
+            if not whole:  # a row read from disk: cleared first (fresh rows are NaN)
+                for name in self._shapes:
+                    chunks[name][k] = np.nan
+            if not message:
+                for name, value in result.values.items():
+                    chunks[name][k] = value
             chunks["error"][k] = message
             chunks["seconds"][k] = result.seconds
             chunks["status"][k] = FAILED if message else DONE
@@ -651,15 +660,15 @@ class Store:
     def _misfit(self, values: Mapping[str, np.ndarray]) -> str:
         """Why ``values`` cannot be stored ("" when they can)."""
         for name, value in values.items():
-            var = next((m for m in self.layout.measures if m.name == name), None)
-            if var is None:
+            shape = self._shapes.get(name)
+            if shape is None:
                 return (f"the point function returned {name!r}, which is not a measure of this "
-                        f"sweep (its measures: {', '.join(m.name for m in self.layout.measures)})")
-            shape = self.layout.shape(var)
+                        f"sweep (its measures: {', '.join(self._shapes)})")
             if np.shape(value) != shape:
+                dims = next(v.dims for v in self.layout.measures if v.name == name)
                 return (f"the point function returned {name!r} with shape {np.shape(value)}; "
                         f"this sweep stores shape {shape} per point"
-                        + (f" (dimensions {', '.join(var.dims)})" if var.dims else ""))
+                        + (f" (dimensions {', '.join(dims)})" if dims else ""))
         return ""
 
     def _fresh(self, length: int) -> dict[str, np.ndarray]:
