@@ -120,8 +120,11 @@ def _check_workers(workers: object) -> int:
     return workers
 
 
-class _Executor(Generic[K]):
-    """The loop both executors share: blocks in flight, the isolation of a worker's death."""
+class Executor(Generic[K]):
+    """What both executors share: a context manager that starts and stops the workers, and
+    :meth:`map_blocks`, which keeps blocks in flight and isolates a worker's death.
+
+    Subclasses provide ``_start``, ``_stop``, ``_submit``, ``_wait`` and ``_outcome``."""
 
     name = ""
 
@@ -158,7 +161,7 @@ class _Executor(Generic[K]):
         """What the run record says about this executor."""
         return {"executor": self.name, "workers": self.workers}
 
-    def __enter__(self) -> _Executor[K]:
+    def __enter__(self) -> Executor[K]:
         if not self.open:
             self._start()
             self.open = True
@@ -247,7 +250,7 @@ class _Executor(Generic[K]):
         return out
 
 
-class LocalExecutor(_Executor[K]):
+class LocalExecutor(Executor[K]):
     """The points in a pool of local worker processes.
 
     Parameters
@@ -310,7 +313,7 @@ class LocalExecutor(_Executor[K]):
         self._pool = self._new_pool()
 
 
-class DaskExecutor(_Executor[K]):
+class DaskExecutor(Executor[K]):
     """The points on a Dask distributed cluster.
 
     Parameters

@@ -16,8 +16,8 @@ import numpy as np
 
 from podsim.core.errors import ArgumentError, Problem
 from podsim.core.progress import Progress, ProgressCallback, report
-from podsim.sweep.executors import PointFunction, _Executor
-from podsim.sweep.store import Status, Store, _now
+from podsim.sweep.executors import Executor, PointFunction
+from podsim.sweep.store import Status, Store, utc_now
 
 
 def _blocks(store: Store, todo: np.ndarray) -> list[np.ndarray]:
@@ -29,7 +29,7 @@ def _blocks(store: Store, todo: np.ndarray) -> list[np.ndarray]:
     return list(np.split(todo, cuts))
 
 
-def run(store: Store, func: PointFunction, executor: _Executor[Any], *,
+def run(store: Store, func: PointFunction, executor: Executor[Any], *,
         retry_failed: bool = False, progress: ProgressCallback | None = None) -> Status:
     """Compute the pending points of ``store`` with ``func`` on ``executor``.
 
@@ -84,7 +84,7 @@ def run(store: Store, func: PointFunction, executor: _Executor[Any], *,
         before = store.status()
         finished = before.total - before.pending - (before.failed if retry_failed else 0)
         failed = 0 if retry_failed else before.failed
-        entry: dict[str, Any] = {**executor.describe(), "started": _now(),
+        entry: dict[str, Any] = {**executor.describe(), "started": utc_now(),
                                  "points": int(todo.size), "retry_failed": retry_failed}
         index = store.record_run({**entry, "outcome": "running"})
         t0 = time.perf_counter()
@@ -115,7 +115,7 @@ def run(store: Store, func: PointFunction, executor: _Executor[Any], *,
             raise
         finally:
             try:
-                store.record_run({**entry, "ended": _now(), "outcome": outcome,
+                store.record_run({**entry, "ended": utc_now(), "outcome": outcome,
                                   "computed": computed}, index)
             except OSError:  # the disk that failed a block may fail this too: keep its error
                 pass
@@ -125,7 +125,7 @@ def run(store: Store, func: PointFunction, executor: _Executor[Any], *,
 class _opened:
     """``with executor`` when ``opened``, else nothing (a caller's open executor stays open)."""
 
-    def __init__(self, executor: _Executor[Any], opened: bool) -> None:
+    def __init__(self, executor: Executor[Any], opened: bool) -> None:
         self.executor, self.opened = executor, opened
 
     def __enter__(self) -> None:

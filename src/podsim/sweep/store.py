@@ -195,7 +195,7 @@ def _coord_values(dim: str, values: Sequence[Scalar]) -> np.ndarray:
         raise ArgumentError(Problem(f"coords[{dim!r}]", list(values)[:5],
                                     "must be a non-empty list of numbers or of texts"))
     if found.dtype.kind == "U":
-        return found.astype(np.dtypes.StringDType())  # zarr's variable-length text
+        return found.astype(object)  # Python texts: zarr's variable-length strings
     return found.astype(np.float64 if found.dtype.kind == "f" else np.int64)
 
 
@@ -255,7 +255,8 @@ def _check_files(files: Mapping[str, str | bytes]) -> None:
                                         "must be text or bytes"))
 
 
-def _now() -> str:
+def utc_now() -> str:
+    """The time now, UTC, ISO 8601 to the second (as the store records times)."""
     return datetime.now(UTC).isoformat(timespec="seconds")
 
 
@@ -353,7 +354,7 @@ def _write_new(zarr: Any, path: Path, X: np.ndarray, layout: Layout,
     chunks are written (the others hold their fill value until a block arrives)."""
     n = X.shape[0]
     group = zarr.open_group(str(path), mode="w-", zarr_format=3)
-    group.attrs.update({**attrs, "sweep_format": FORMAT, "created": _now(), "block": block,
+    group.attrs.update({**attrs, "sweep_format": FORMAT, "created": utc_now(), "block": block,
                         "parameters": [v.name for v in layout.parameters],
                         "measures": [v.name for v in layout.measures], "runs": "[]"})
 
@@ -369,7 +370,7 @@ def _write_new(zarr: Any, path: Path, X: np.ndarray, layout: Layout,
           {"description": "index of the point in the sample"})[:] = np.arange(n)
     for dim, values in layout.coords.items():
         found = _coord_values(dim, values)
-        text = found.dtype.kind == "T"
+        text = found.dtype.kind == "O"
         array(dim, (dim,), found.shape, str if text else found.dtype, "" if text else 0,
               found.shape, {})[:] = found
     for j, var in enumerate(layout.parameters):
@@ -674,7 +675,7 @@ class Store:
     def _fresh(self, length: int) -> dict[str, np.ndarray]:
         chunks = {v.name: np.full((length, *self.layout.shape(v)), np.nan)
                   for v in self.layout.measures}
-        chunks["error"] = np.full(length, "", dtype=np.dtypes.StringDType())
+        chunks["error"] = np.full(length, "", dtype=object)
         chunks["seconds"] = np.full(length, np.nan)
         chunks["status"] = np.zeros(length, dtype=np.int8)
         return chunks
@@ -691,7 +692,7 @@ class Store:
         found = sync(read())
         chunks = {name: np.array(value) for name, value in zip(self._arrays, found,
                                                                strict=True)}
-        chunks["error"] = chunks["error"].astype(np.dtypes.StringDType())
+        chunks["error"] = chunks["error"].astype(object)
         return chunks
 
     def _write(self, start: int, stop: int, chunks: Mapping[str, np.ndarray]) -> None:
