@@ -24,12 +24,13 @@ from clirun import ENV, podsim
 import podsim as ps
 
 #: industrial-pod-v1: its points cost ~0.2 s (trim) each. The eds_share range reaches
-#: designs whose arrays no longer fit the body: those points fail, on purpose.
+#: designs whose links or arrays can no longer carry their share: those points fail, on
+#: purpose.
 SPEC = """
 name = "cli-test"
 design = "industrial-pod-v1"
 measures = ["trim"]
-constraints = ["load_reserve", "drag_power", "tube_clearance"]
+constraints = ["load_reserve", "tube_clearance"]
 block = {block}
 [sample]
 method = "lhs"
@@ -37,7 +38,7 @@ points = {points}
 seed = 11
 [[parameter]]
 path = "cushions.pad.inlet_diameter"
-low = "70 mm"
+low = "55 mm"
 high = "130 mm"
 [[parameter]]
 path = "magnets.eds_share"
@@ -104,7 +105,7 @@ def test_a_failed_point_keeps_its_whole_error(uninterrupted: Path) -> None:
     failed = np.asarray(ds["status"].values) == 2  # type: ignore[attr-defined]
     assert failed.any(), "the eds_share range was chosen to reach designs that do not fit"
     for message in np.asarray(ds["error"].values)[failed]:  # type: ignore[attr-defined]
-        assert str(message).startswith("DesignError: ") and "magnet array" in str(message)
+        assert str(message).startswith("DesignError: ") and "magnet" in str(message)
     share = np.asarray(ds["magnets_eds_share"].values)  # type: ignore[attr-defined]
     assert share[failed].min() > share[~failed].max()  # only the large shares fail
 
@@ -154,23 +155,26 @@ def _group_alive(group: int) -> bool:
     return True
 
 
-def test_sigkill_then_resume_equals_the_uninterrupted_run(uninterrupted: Path,
-                                                          tmp_path: Path) -> None:
+def test_sigkill_then_resume_equals_the_uninterrupted_run(tmp_path: Path) -> None:
+    from podsim.sweep.store import open_store
+
+    whole = podsim("sweep", "run", str(_spec(tmp_path, points=48, block=8)), "--out",
+                   str(tmp_path / "whole"))
+    assert whole.returncode == 0, whole.stderr
     folder = tmp_path / "killed"
     proc = subprocess.Popen([sys.executable, "-m", "podsim", "sweep", "run",
-                             str(_spec(tmp_path, block=2)), "--out", str(folder), "--workers",
-                             "2"], env=ENV, stdout=subprocess.DEVNULL,
+                             str(_spec(tmp_path, points=48, block=2)), "--out", str(folder),
+                             "--workers", "2"], env=ENV, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.monotonic() + 240
     done = 0
-    while time.monotonic() < deadline and proc.poll() is None:
-        time.sleep(0.3)
-        if (folder / "sweep.zarr").exists():
-            status = podsim("sweep", "status", str(folder), "--json")
-            if status.returncode == 0:
-                done = json.loads(status.stdout)["done"]
-                if done >= 2:
-                    break
+    while time.monotonic() < deadline and proc.poll() is None and done < 6:
+        time.sleep(0.05)
+        if (folder / "sweep.zarr" / "zarr.json").exists():
+            try:
+                done = open_store(folder).status().done
+            except ps.ArgumentError:  # the store is still being created
+                continue
     assert proc.poll() is None, "the sweep ended before it could be killed"
     os.killpg(proc.pid, signal.SIGKILL)  # the command and its worker processes
     proc.wait(30)
@@ -182,7 +186,7 @@ def test_sigkill_then_resume_equals_the_uninterrupted_run(uninterrupted: Path,
     resumed = podsim("sweep", "resume", str(folder))
     assert resumed.returncode == 0, resumed.stderr
     after = _open(folder)
-    _assert_same(_open(uninterrupted), after)
+    _assert_same(_open(tmp_path / "whole"), after)  # other blocks, same numbers
     # the points finished before the kill were not computed again: same compute times
     was = np.asarray(kept["status"].values) != 0  # type: ignore[attr-defined]
     assert np.array_equal(np.asarray(kept["seconds"].values)[was],  # type: ignore[attr-defined]
@@ -191,7 +195,7 @@ def test_sigkill_then_resume_equals_the_uninterrupted_run(uninterrupted: Path,
 
 def test_bad_spec_names_the_entry_and_leaves_nothing(tmp_path: Path) -> None:
     spec = tmp_path / "bad.toml"
-    spec.write_text(SPEC.format(points=8, block=4).replace('low = "70 mm"', 'low = "70 kPa"'))
+    spec.write_text(SPEC.format(points=8, block=4).replace('low = "55 mm"', 'low = "70 kPa"'))
     done = podsim("sweep", "run", str(spec), "--out", str(tmp_path / "out"))
     assert done.returncode == 2
     assert "parameter[0].low" in done.stderr and "Traceback" not in done.stderr

@@ -87,6 +87,11 @@ GUIDEWAY_FIELDS: dict[str, str] = {"spectrum": "spectrum", "seed": "seed"}
 #: The maneuver models: 'nonlinear' (the force laws kept, as podsim check runs them) or
 #: 'linear' (the exact solution of the 7-DOF view at the trim: some hundred times cheaper).
 MODELS = ("nonlinear", "linear")
+#: Blocks a sweep is cut into by default (each block is one task and one write of every
+#: result variable: a few hundred keep the store's bookkeeping a small share of the work),
+#: and the largest default block (what a kill can lose per worker).
+BLOCKS = 200
+MAX_BLOCK = 256
 _TOP = {"design", "name", "description", "measures", "constraints", "sample", "parameter",
         "maneuver", "guideway", "criteria", "objective", "block"}
 _PARAMETER_KEYS = {"path", "name", "low", "high", "scale", "levels", "values", "seeds"}
@@ -210,7 +215,7 @@ class SweepSpec:
     criteria: Mapping[str, Any] = field(default_factory=dict)
     name: str = "sweep"
     description: str = ""
-    block: int = 16
+    block: int = 1
     text: str = ""
 
     @property
@@ -325,7 +330,9 @@ def sweep_spec(data: Mapping[str, Any], *, base_dir: str | os.PathLike[str] | No
     objectives = tuple(_objective(o, i) for i, o in enumerate(
         _list(data.get("objective", []), "objective")))
     check_names(measures, constraints, [o.measure for o in objectives], criteria)
-    block = _whole(data.get("block", 16), "block", 1)
+    total = points * int(np.prod([len(p.values) for p in params if p.kind == "seeds"]))
+    block = (_whole(data["block"], "block", 1) if "block" in data
+             else max(1, min(MAX_BLOCK, -(-total // BLOCKS))))
     return SweepSpec(design, source, params, method, points, seed, measures, constraints,
                      objectives, maneuver, spectrum, dict(criteria),
                      str(data.get("name", "sweep")), str(data.get("description", "")), block,
