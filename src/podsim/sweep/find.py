@@ -109,6 +109,23 @@ class _Evaluator:
         self.values: list[dict[str, Any] | None] = []
         self.errors: list[str] = []
 
+    def progress(self, callback: ProgressCallback | None) -> ProgressCallback | None:
+        """The search's progress in the objective's own sense: the best feasible value so
+        far and the designs measured."""
+        if callback is None:
+            return None
+        o = self.spec.objectives[0]
+
+        def event(e: Progress) -> None:
+            best = [float(v[o.measure]) for v in self.values if v is not None
+                    and float(v.get("feasible", 1.0)) == 1.0]
+            shown = "none feasible yet" if not best else (
+                f"best {o.measure} {(max(best) if o.sense == 'max' else min(best)):.6g}")
+            callback(Progress("optimise", e.index, e.total,
+                              f"{shown}, {len(self.values)} designs measured"))
+
+        return event
+
     def __call__(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         func = functools.partial(evaluate_point, self.spec)
         got: dict[int, Any] = {}
@@ -188,7 +205,7 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
                                                            for p in spec.parameters),
                                   integer=tuple(p.integer for p in spec.parameters))
         result = optimize(problem, seed=spec.seed, generations=generations,
-                          population=population, progress=progress)
+                          population=population, progress=ev.progress(progress))
     found = ([int(result.best)] if len(spec.objectives) == 1 and result.best is not None
              else [int(i) for i in result.front] if len(spec.objectives) == 2 else [])
     # the result's indices, as the evaluations this module kept (the same points, by value)

@@ -331,6 +331,8 @@ def sweep_spec(data: Mapping[str, Any], *, base_dir: str | os.PathLike[str] | No
         _list(data.get("objective", []), "objective")))
     check_names(measures, constraints, [o.measure for o in objectives], criteria)
     total = points * int(np.prod([len(p.values) for p in params if p.kind == "seeds"]))
+    if method == "saltelli":
+        total = points * (len(params) + 2)
     block = (_whole(data["block"], "block", 1) if "block" in data
              else max(1, min(MAX_BLOCK, -(-total // BLOCKS))))
     return SweepSpec(design, source, params, method, points, seed, measures, constraints,
