@@ -20,7 +20,10 @@ accepts what a user naturally has: a preset name, a TOML file, an intent or an e
 - stability across the speed range: :func:`stability` (critical speeds, hybrid and
   EDS-only);
 - checks and the main job: :func:`run_verification` (MuJoCo and sympy), :func:`check` (is
-  the pod fit to run?), :func:`run_study`.
+  the pod fit to run?), :func:`run_study`;
+- design sweeps: :func:`load_spec` and :func:`sweep_spec` (a sweep's specification),
+  :func:`run_sweep`, :func:`resume_sweep`, :func:`sweep_status` (the points measured into a
+  Zarr store, locally or on Dask), :func:`optimize` (the best design, judged by the check).
 
 (The names differ from the subpackages ``podsim.equilibrium``, ``podsim.verify`` and
 ``podsim.study`` on purpose: an imported submodule would shadow a function of the same name.)
@@ -65,6 +68,13 @@ _API: dict[str, tuple[str, str | None]] = {
     "realise": ("podsim.guideway", "realise"),
     "read_profile": ("podsim.guideway", "read_profile"),
     "TrackProfile": ("podsim.guideway", "TrackProfile"),
+    # design sweeps, sensitivity and optimisation (the "sweep" extra)
+    "load_spec": ("podsim.sweep.spec", "load_spec"),
+    "sweep_spec": ("podsim.sweep.spec", "sweep_spec"),
+    "run_sweep": ("podsim.sweep.jobs", "run_sweep"),
+    "resume_sweep": ("podsim.sweep.jobs", "resume_sweep"),
+    "sweep_status": ("podsim.sweep.jobs", "sweep_status"),
+    "optimize": ("podsim.sweep.jobs", "run_optimize"),
     # stability across the speed range
     "stability": ("podsim.api", "stability"),
     "LinearModel": ("podsim.models.linear", "LinearModel"),

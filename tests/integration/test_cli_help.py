@@ -31,7 +31,8 @@ def test_every_command_is_there() -> None:
         ("size",), ("equilibrium",), ("modes",), ("simulate",), ("study",), ("verify",),
         ("check",), ("envelope",), ("stability",), ("design", "list"), ("design", "show"),
         ("design", "export"), ("design", "validate"), ("design", "size"), ("cfd", "case"),
-        ("cfd", "map"), ("cfd", "shapes")}
+        ("cfd", "map"), ("cfd", "shapes"), ("sweep", "run"), ("sweep", "resume"),
+        ("sweep", "status"), ("sweep", "report"), ("optimize",)}
 
 
 @pytest.mark.parametrize("path", sorted(COMMANDS), ids=" ".join)

@@ -33,7 +33,7 @@ DaskOpt = Annotated[bool, typer.Option(
                    "processes on this machine (default: a local process pool).")]
 SchedulerOpt = Annotated[str | None, typer.Option(
     "--scheduler", help="Address of a running Dask scheduler (tcp://host:8786): its workers "
-                        "run the points.")]
+                        "run the points (default: none: this machine's processes).")]
 DirArg = Annotated[str, typer.Argument(help="The sweep folder.")]
 
 OPTIONS = {"workers": "--workers", "scheduler": "--scheduler", "out": "--out",

@@ -211,6 +211,7 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
     # the result's indices, as the evaluations this module kept (the same points, by value)
     picked = [next(j for j, x in enumerate(ev.X) if np.array_equal(x, result.X[i]))
               for i in found]
+    folder.mkdir(parents=True, exist_ok=True)  # written only once the search is done
     chosen = _write_chosen(folder, spec, ev, picked)
     ref_outcome = ref_margin = None
     if check:

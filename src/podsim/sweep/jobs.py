@@ -123,6 +123,21 @@ def run_sweep(spec: SweepSpec | Mapping[str, Any] | str | os.PathLike[str],
     ------
     ArgumentError
         For a bad spec or folder (named) before any point runs.
+
+    Examples
+    --------
+    >>> import podsim
+    >>> spec = podsim.sweep_spec({
+    ...     "design": "industrial-pod-v1", "measures": ["trim"],
+    ...     "constraints": ["load_reserve"],
+    ...     "sample": {"method": "factorial"},
+    ...     "parameter": [{"path": "cushions.pad.inlet_diameter",
+    ...                    "values": ["60 mm", "120 mm"]}]})
+    >>> status = podsim.run_sweep(spec, "sweep", workers=1)
+    >>> status.done, status.failed, status.pending
+    (2, 0, 0)
+    >>> podsim.sweep_status("sweep").finished
+    True
     """
     from podsim.design.io import dumps
     from podsim.sweep.store import create_store
@@ -181,6 +196,19 @@ def resume_sweep(out: str | os.PathLike[str], *, executor_kind: str = "local",
     Returns
     -------
     Status
+
+    Examples
+    --------
+    >>> import podsim
+    >>> spec = podsim.sweep_spec({
+    ...     "design": "industrial-pod-v1", "measures": ["trim"],
+    ...     "constraints": ["load_reserve"],
+    ...     "sample": {"method": "factorial"},
+    ...     "parameter": [{"path": "cushions.pad.inlet_diameter",
+    ...                    "values": ["60 mm", "120 mm"]}]})
+    >>> _ = podsim.run_sweep(spec, "sweep", workers=1, report=False)
+    >>> podsim.resume_sweep("sweep", workers=1).done  # nothing left: nothing recomputed
+    2
     """
     from podsim.sweep.store import open_store
 
@@ -203,11 +231,83 @@ def _run(store: Store, spec: SweepSpec, ex: Any, progress: ProgressCallback | No
 
 
 def sweep_status(out: str | os.PathLike[str]) -> Status:
-    """Points done, failed and pending of a sweep folder, with the first errors."""
+    """Points done, failed and pending of a sweep folder, with the first errors.
+
+    Parameters
+    ----------
+    out : path
+        A sweep folder (it may be running: the store is read as it stands).
+
+    Returns
+    -------
+    Status
+
+    Examples
+    --------
+    >>> import podsim
+    >>> spec = podsim.sweep_spec({
+    ...     "design": "industrial-pod-v1", "measures": ["trim"],
+    ...     "constraints": ["load_reserve"],
+    ...     "sample": {"method": "factorial"},
+    ...     "parameter": [{"path": "cushions.pad.inlet_diameter",
+    ...                    "values": ["60 mm", "120 mm"]}]})
+    >>> _ = podsim.run_sweep(spec, "sweep", workers=1, report=False)
+    >>> status = podsim.sweep_status("sweep")
+    >>> status.total, status.pending
+    (2, 0)
+    """
     from podsim.sweep.store import open_store
 
     return open_store(out).status()
 
 
+def run_optimize(spec: SweepSpec | Mapping[str, Any] | str | os.PathLike[str],
+                 out: str | os.PathLike[str], *, generations: int = 8, population: int = 12,
+                 executor_kind: str = "local", workers: int = 2, scheduler: str | None = None,
+                 check: bool = True, progress: ProgressCallback | None = None) -> Any:
+    """Search the spec's ranges for the best design (:mod:`podsim.sweep.find`), write it and
+    judge it, with the base design, by the full ``podsim check``.
+
+    Parameters
+    ----------
+    spec : SweepSpec, mapping or path
+        One objective (or two: a Pareto front); every parameter a range holding the base
+        design's value.
+    out : path
+        Folder for ``best.toml`` (or ``front/NN.toml``), the report and ``evaluations.nc``.
+    generations, population : int
+        The search's effort (population >= 4).
+    executor_kind, workers, scheduler
+        As :func:`run_sweep`; the checks run in ``workers`` processes.
+    check : bool
+        Run the full check on the chosen designs and the base design.
+    progress : callable, optional
+
+    Returns
+    -------
+    OptimizeReport
+
+    Examples
+    --------
+    >>> import podsim
+    >>> spec = podsim.sweep_spec({
+    ...     "design": "industrial-pod-v1", "measures": ["trim"],
+    ...     "constraints": ["tube_clearance"], "sample": {"method": "lhs", "points": 4},
+    ...     "parameter": [{"path": "cushions.pad.inlet_diameter",
+    ...                    "low": "60 mm", "high": "130 mm"}],
+    ...     "objective": [{"measure": "compressor_power", "sense": "min"}]})
+    >>> found = podsim.optimize(spec, "search", generations=1, population=4, workers=1,
+    ...                         check=False)
+    >>> found.evaluations, found.chosen[0].file
+    (4, 'best.toml')
+    """
+    from podsim.sweep.find import optimize_design
+
+    s = as_spec(spec)
+    ex = executor(executor_kind, workers=workers, scheduler=scheduler)
+    return optimize_design(s, out, generations=generations, population=population,
+                           executor=ex, check=check, jobs=workers, progress=progress)
+
+
 __all__ = ["EXECUTORS", "as_spec", "executor", "folder_spec", "layout", "provenance",
-           "resume_sweep", "run_sweep", "sweep_status"]
+           "resume_sweep", "run_optimize", "run_sweep", "sweep_status"]

@@ -257,6 +257,17 @@ def load_spec(path: str | os.PathLike[str]) -> SweepSpec:
     ------
     ArgumentError
         For a missing or unreadable file, bad TOML, or an entry that breaks a rule (named).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import podsim
+    >>> _ = Path("gaps.toml").write_text(
+    ...     'design = "industrial-pod-v1"\\n[sample]\\nmethod = "factorial"\\n'
+    ...     '[[parameter]]\\npath = "cushions.nominal_gap"\\nvalues = ["0.8 mm", "1 mm"]\\n')
+    >>> spec = podsim.load_spec("gaps.toml")
+    >>> spec.points, spec.parameters[0].values
+    (2, (0.0008, 0.001))
     """
     p = Path(path)
     try:
@@ -291,6 +302,23 @@ def sweep_spec(data: Mapping[str, Any], *, base_dir: str | os.PathLike[str] | No
     ------
     ArgumentError
         Naming the entry, its value and the rule.
+
+    Examples
+    --------
+    >>> import podsim
+    >>> spec = podsim.sweep_spec({
+    ...     "design": "industrial-pod",
+    ...     "sample": {"method": "lhs", "points": 100, "seed": 1},
+    ...     "parameter": [{"path": "cushions.pad.inlet_diameter", "low": "44 mm",
+    ...                    "high": "56 mm"}]})
+    >>> p = spec.parameters[0]
+    >>> p.name, p.unit, p.low, p.base
+    ('inlet_diameter', 'm', 0.044, 0.05)
+    >>> podsim.sweep_spec({"design": "industrial-pod", "parameter": [
+    ...     {"path": "cushions.pad.inlet_diameter", "low": "44 kPa", "high": "56 mm"}]})
+    Traceback (most recent call last):
+    ...
+    podsim.core.errors.ArgumentError: invalid argument: parameter[0].low = '44 kPa': ...
     """
     import tomli_w
 
