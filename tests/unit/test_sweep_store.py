@@ -202,3 +202,22 @@ def test_a_dataset_opened_lazily_reads_the_disk(tmp_path: Path) -> None:
     ds = store.dataset(load=False)
     np.testing.assert_array_equal(ds["peak"].values[4:8], [5, 6, 7, 8])
     assert os.path.isdir(store.path / "peak" / "c")
+
+
+def test_the_public_zarr_path_writes_what_the_concurrent_one_does(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The block writes go through zarr's asynchronous internals when they are there; the
+    fallback for another zarr version stores the same values."""
+    results = [_ok(1), PointResult.failed("E: " + "x" * 300, 1.0), _ok(3), _ok(4)]
+    fast = create_store(tmp_path / "fast", _sample(), LAYOUT, {}, block=4)
+    assert fast._concurrent()
+    fast.write_block(range(4), results)
+    fast.write_block([1], [_ok(2)])  # a partial rewrite reads the block back
+    monkeypatch.setattr(store_module.Store, "_concurrent", lambda self: False)
+    plain = create_store(tmp_path / "plain", _sample(), LAYOUT, {}, block=4)
+    plain.write_block(range(4), results)
+    plain.write_block([1], [_ok(2)])
+    a, b = fast.dataset(), plain.dataset()
+    for name in ("peak", "freq", "seconds", "status"):
+        np.testing.assert_array_equal(a[name].values, b[name].values)
+    assert list(a["error"].values) == list(b["error"].values)

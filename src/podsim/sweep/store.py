@@ -680,7 +680,21 @@ class Store:
         chunks["status"] = np.zeros(length, dtype=np.int8)
         return chunks
 
+    def _concurrent(self) -> bool:
+        """Whether zarr's asynchronous arrays are reachable: they are zarr 3's internals
+        (``Array._async_array``, ``zarr.core.sync``), so another version falls back to the
+        public, one-variable-at-a-time access, with the same result."""
+        try:
+            from zarr.core.sync import sync  # noqa: F401
+        except ImportError:
+            return False
+        return all(hasattr(a, "_async_array") for a in self._arrays.values())
+
     def _read(self, start: int, stop: int) -> dict[str, np.ndarray]:
+        if not self._concurrent():
+            chunks = {name: np.array(arr[start:stop]) for name, arr in self._arrays.items()}
+            chunks["error"] = chunks["error"].astype(object)
+            return chunks
         from zarr.core.sync import sync
 
         async def read() -> list[Any]:
@@ -698,6 +712,12 @@ class Store:
     def _write(self, start: int, stop: int, chunks: Mapping[str, np.ndarray]) -> None:
         # All of a block's chunks but status at once (one round trip through zarr's event
         # loop instead of one per variable: half the time), then status once they are on disk.
+        if not self._concurrent():
+            for name, arr in self._arrays.items():
+                if name != "status":
+                    arr[start:stop] = chunks[name]
+            self._arrays["status"][start:stop] = chunks["status"]
+            return
         from zarr.core.sync import sync
 
         async def write() -> None:
