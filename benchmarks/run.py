@@ -14,8 +14,8 @@ Two tables (docs/benchmarks.md says how to read them):
   (one vectorised evaluation of the design's 20 cushions, the unit of work of every force
   balance), so the numbers compare across machines.
 
-* **Targets** (rows (a) to (g), one module each beside this file: lti, batch, nonlinear,
-  this file's compute table for (d), scaling, study, suite): every row a ratio or a measure
+* **Targets** (rows (a) to (h), one module each beside this file: lti, batch, nonlinear,
+  this file's compute table for (d), scaling, study, suite, sweep): every row a ratio or a measure
   against a baseline measured in the same run, with the accuracy of both sides, the target,
   pass/miss and the machine's load average when it ran.
 
@@ -255,7 +255,7 @@ def storage(quick: bool) -> dict[str, Any]:
             "in_memory_MB": sum(ds.nbytes for ds in runs.values()) / 1e6, "files": rows}
 
 
-ITEMS = ("a", "b", "c", "d", "e", "f", "g")
+ITEMS = ("a", "b", "c", "d", "e", "f", "g", "h")
 
 
 def model_rows(comp: dict[str, Any]) -> list[Any]:
@@ -280,6 +280,7 @@ def targets(quick: bool, items: set[str], suite: bool, comp: dict[str, Any] | No
     import scaling
     import study
     import suite as suite_rows
+    import sweep
 
     makers: dict[str, Callable[[], list[Any]]] = {
         "a": lambda: lti.rows(quick),
@@ -289,6 +290,7 @@ def targets(quick: bool, items: set[str], suite: bool, comp: dict[str, Any] | No
         "e": lambda: scaling.rows(quick),
         "f": lambda: study.rows(quick, comp["baseline_s"] if comp else None),
         "g": lambda: suite_rows.rows(quick, suite),
+        "h": lambda: sweep.rows(quick),
     }
     out: list[dict[str, Any]] = []
     for item in ITEMS:
