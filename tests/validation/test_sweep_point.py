@@ -87,6 +87,10 @@ def test_linear_maneuver_equals_simulate(point: Any) -> None:
     # the margins: (value - limit) / limit of each constraint, the smallest, feasibility
     assert out["margin_cushion_gap"] == pytest.approx((gaps.cushion_ratio - 0.4) / 0.4,
                                                       rel=1e-12)
+    heave = ds["displacement"].sel(dof="body_heave").values
+    assert out["peak_heave"] == np.max(np.abs(heave - heave[0]))
+    accel = ds["acceleration"].sel(dof="body_pitch").values
+    assert out["peak_pitch_accel"] == np.max(np.abs(accel))
     margins = [out[f"margin_{c}"] for c in ("load_reserve", "stiffness_ratio", "cushion_gap")]
     assert out["margin"] == min(margins)
     assert out["feasible"] == float(min(margins) >= 0)
@@ -103,3 +107,23 @@ def test_only_the_groups_asked_for_are_measured() -> None:
     out = evaluate_point(s, [0.1, 0.4 * 9.80665])
     assert "cushion_gap" not in out and "margin" not in out
     assert not math.isnan(out["trim_magnet_gap"])
+
+
+@pytest.mark.slow
+def test_the_checks_maneuvers_give_the_checks_gap_and_comfort_values() -> None:
+    """With the [maneuver] defaults (the check's eight maneuvers, nonlinear) the sweep's gap
+    and comfort measures are podsim check's values: the worst over its maneuvers."""
+    s = _spec(parameter=[{"path": "cushions.pad.inlet_diameter", "values": ["100 mm"]}],
+              measures=["maneuver"], maneuver={}, constraints=["cushion_gap"])
+    out = evaluate_point(s, [0.1])
+    design, *_ = point_inputs(s, [0.1])
+    keep = ("cushion_gap", "magnet_gap", "comfort_vertical", "comfort_total", "comfort_nmv")
+    from podsim.fitness.criteria import SPECS
+
+    verdict = podsim.check(design, {n: {"on": n in keep} for n in SPECS})
+    for name in keep:
+        found = [c.value for c in verdict.checks if c.criterion == name]
+        assert len(found) == 8, name
+        values = [v for v in found if v is not None]  # unmeasured: left out of the worst
+        worst = min(values) if SPECS[name].sense == "min" else max(values)
+        assert out[name] == worst, name

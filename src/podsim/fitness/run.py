@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from podsim.analysis.maneuvers import DEFAULT
 from podsim.core.progress import Progress, ProgressCallback, report
@@ -94,16 +94,27 @@ def _model(design: Design) -> NonlinearModel:
     return _MODELS[key]
 
 
-def run_maneuver(design: Design, profile: Profile, t_end: float) -> ManeuverGaps:
-    """One nonlinear maneuver of ``design`` and its gaps (:func:`maneuver_gaps`)."""
+def maneuver_run(design: Design, profile: Profile, t_end: float) -> Any:
+    """One nonlinear maneuver of ``design`` as the verdict runs it: from rest at the trim,
+    with the cabin's passenger points, an unstable operating point run all the same (the
+    damping criterion fails it on its own; its gaps are still worth knowing).
+
+    Returns
+    -------
+    xarray.Dataset
+        The run (:func:`podsim.analysis.simulation.simulate_checked`).
+    """
     from podsim.analysis.passengers import cabin_points
     from podsim.analysis.simulation import simulate_checked
 
-    # An unstable operating point fails the damping criterion on its own; its maneuvers are
-    # still measured (and marked unstable).
-    return maneuver_gaps(profile.name, simulate_checked(_model(design), profile, t_end=t_end,
-                                                        allow_unstable=True,
-                                                        points=cabin_points(design)))
+    return simulate_checked(_model(design), profile, t_end=t_end, allow_unstable=True,
+                            points=cabin_points(design))
+
+
+def run_maneuver(design: Design, profile: Profile, t_end: float) -> ManeuverGaps:
+    """One nonlinear maneuver of ``design`` (:func:`maneuver_run`) and its gaps
+    (:func:`maneuver_gaps`)."""
+    return maneuver_gaps(profile.name, maneuver_run(design, profile, t_end))
 
 
 def _sweep(design: Design) -> SpeedSweep:
@@ -349,5 +360,5 @@ def twin_of(source: object) -> str | None:
     return CUSHION_TWINS.get(source) if isinstance(source, str) else None
 
 
-__all__ = ["CUSHION_TWINS", "Measurement", "check_design", "default_profiles", "measure",
-           "run_maneuvers", "twin_of", "verdict_of"]
+__all__ = ["CUSHION_TWINS", "Measurement", "check_design", "default_profiles",
+           "maneuver_run", "measure", "run_maneuvers", "twin_of", "verdict_of"]

@@ -160,14 +160,18 @@ def _modes(eq: Equilibrium, out: dict[str, float | np.ndarray]) -> None:
 
 def _maneuvers(design: Design, eq: Equilibrium, m: Maneuver,
                out: dict[str, float | np.ndarray]) -> list[Measured]:
-    from podsim.fitness.measure import comfort_values, gap_values
-    from podsim.fitness.run import run_maneuver
+    from podsim.fitness.measure import comfort_values, gap_values, maneuver_gaps
+    from podsim.fitness.run import maneuver_run
 
-    runs: list[ManeuverGaps]
-    if m.model == "nonlinear":
-        runs = [run_maneuver(design, p, m.t_end) for p in profiles(m)]
-    else:
-        runs = [_linear_run(design, eq, p, m.t_end) for p in profiles(m)]
+    runs: list[ManeuverGaps] = []
+    peaks: dict[str, list[float]] = {}
+    for p in profiles(m):
+        ds = (maneuver_run(design, p, m.t_end) if m.model == "nonlinear"
+              else _linear_run(design, eq, p, m.t_end))
+        runs.append(maneuver_gaps(p.name, ds))
+        for name, value in _peaks(ds).items():
+            peaks.setdefault(name, []).append(value)
+    out.update({name: max(v) for name, v in peaks.items()})
     values = gap_values(runs) + comfort_values(runs)
     for name in ("cushion_gap", "magnet_gap", "comfort_vertical", "comfort_total",
                  "comfort_nmv"):
@@ -179,22 +183,46 @@ def _maneuvers(design: Design, eq: Equilibrium, m: Maneuver,
     return values
 
 
-def _linear_run(design: Design, eq: Equilibrium, profile: Profile, t_end: float
-                ) -> ManeuverGaps:
+#: The peaks over the maneuvers: measure -> (variable, coordinate, index, change from the
+#: first sample).
+PEAKS = {"peak_heave": ("displacement", "dof", "body_heave", True),
+         "peak_pitch": ("displacement", "dof", "body_pitch", True),
+         "peak_heave_accel": ("acceleration", "dof", "body_heave", False),
+         "peak_pitch_accel": ("acceleration", "dof", "body_pitch", False)}
+
+
+def _peaks(ds: Any) -> dict[str, float]:
+    """The body's largest heave and pitch excursions from the trim and its largest heave and
+    pitch accelerations over a run (NaN samples after a touchdown left out), and the largest
+    change of an array's EDS force from the trim (NaN without arrays)."""
+    from podsim.core.kinds import ElementKind
+
+    out = {}
+    for name, (var, dim, label, from_start) in PEAKS.items():
+        series = np.asarray(ds[var].sel({dim: label}).values, dtype=float)
+        out[name] = float(np.nanmax(np.abs(series - series[0] if from_start else series)))
+    magnets = [i for i, k in enumerate(ds["element_kind"].values)
+               if ElementKind(str(k)).is_magnet]
+    out["peak_eds_force"] = math.nan
+    if magnets:
+        f = np.asarray(ds["force"].values, dtype=float)[:, magnets]
+        out["peak_eds_force"] = float(np.nanmax(np.abs(f - f[0])))
+    return out
+
+
+def _linear_run(design: Design, eq: Equilibrium, profile: Profile, t_end: float) -> Any:
     """One maneuver on the exact linear 7-DOF view at the trim: gaps may pass through zero
     (no contact), which the gap ratio then shows as negative."""
     from podsim.analysis.passengers import cabin_points
     from podsim.analysis.simulation import simulate_checked
-    from podsim.fitness.measure import maneuver_gaps
     from podsim.models.views import build
 
     key, _eq = _trim(design)
     cached = _LAST[key]
     if len(cached) < 2:
         _LAST[key] = cached = (eq, build(eq, "7dof"))
-    ds = simulate_checked(cached[1], profile, t_end=t_end, allow_unstable=True,
-                          points=cabin_points(design))
-    return maneuver_gaps(profile.name, ds)
+    return simulate_checked(cached[1], profile, t_end=t_end, allow_unstable=True,
+                            points=cabin_points(design))
 
 
 def _damping(design: Design, eq: Equilibrium, out: dict[str, float | np.ndarray]

@@ -74,6 +74,15 @@ MEASURES: dict[str, Measure] = {m.name: m for m in [
     _m("comfort_nmv", "maneuver", "1", "worst cabin point's EN 12299 N_MV over the "
        "maneuvers"),
     _m("touchdown", "maneuver", "1", "1 when a gap closed in a maneuver, else 0"),
+    _m("peak_heave", "maneuver", "m", "largest body heave from the trim over the maneuvers"),
+    _m("peak_pitch", "maneuver", "rad", "largest body pitch from the trim over the "
+       "maneuvers"),
+    _m("peak_heave_accel", "maneuver", "m/s^2", "largest body heave acceleration over the "
+       "maneuvers"),
+    _m("peak_pitch_accel", "maneuver", "rad/s^2", "largest body pitch acceleration over the "
+       "maneuvers"),
+    _m("peak_eds_force", "maneuver", "N", "largest change of an array's EDS force from the "
+       "trim over the maneuvers"),
     _m("modal_damping", "damping", "1", "smallest modal damping ratio from lift-off to "
        "cruise"),
     _m("liftoff_speed", "damping", "m/s", "lowest speed at which the pod levitates"),
