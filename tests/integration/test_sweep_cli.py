@@ -147,6 +147,28 @@ def test_dask_localcluster_gives_the_local_pools_results(uninterrupted: Path,
     assert runs["runs"][0]["executor"] == "dask"
 
 
+def _started(spec: Path, folder: Path, least: int) -> tuple[subprocess.Popen[str], int]:
+    """``podsim sweep run`` started in a session of its own, once ``least`` points are done
+    (read from the store as it runs), with the count it had then."""
+    from podsim.sweep.store import open_store
+
+    proc = subprocess.Popen([sys.executable, "-m", "podsim", "sweep", "run", str(spec),
+                             "--out", str(folder), "--workers", "2"], env=ENV,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    deadline = time.monotonic() + 240
+    done = 0
+    while time.monotonic() < deadline and proc.poll() is None and done < least:
+        time.sleep(0.05)
+        if (folder / "sweep.zarr" / "zarr.json").exists():
+            try:
+                done = open_store(folder).status().done
+            except ps.ArgumentError:  # the store is still being created
+                continue
+    assert proc.poll() is None, "the sweep ended before it could be stopped"
+    return proc, done
+
+
 def _group_alive(group: int) -> bool:
     try:
         os.killpg(group, 0)
@@ -156,28 +178,14 @@ def _group_alive(group: int) -> bool:
 
 
 def test_sigkill_then_resume_equals_the_uninterrupted_run(tmp_path: Path) -> None:
-    from podsim.sweep.store import open_store
 
     whole = podsim("sweep", "run", str(_spec(tmp_path, points=48, block=8)), "--out",
                    str(tmp_path / "whole"))
     assert whole.returncode == 0, whole.stderr
     folder = tmp_path / "killed"
-    proc = subprocess.Popen([sys.executable, "-m", "podsim", "sweep", "run",
-                             str(_spec(tmp_path, points=48, block=2)), "--out", str(folder),
-                             "--workers", "2"], env=ENV, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL, start_new_session=True)
-    deadline = time.monotonic() + 240
-    done = 0
-    while time.monotonic() < deadline and proc.poll() is None and done < 6:
-        time.sleep(0.05)
-        if (folder / "sweep.zarr" / "zarr.json").exists():
-            try:
-                done = open_store(folder).status().done
-            except ps.ArgumentError:  # the store is still being created
-                continue
-    assert proc.poll() is None, "the sweep ended before it could be killed"
+    proc, done = _started(_spec(tmp_path, points=48, block=2), folder, 6)
     os.killpg(proc.pid, signal.SIGKILL)  # the command and its worker processes
-    proc.wait(30)
+    proc.communicate(timeout=30)
     while _group_alive(proc.pid):
         time.sleep(0.1)
     killed = json.loads(podsim("sweep", "status", str(folder), "--json").stdout)
@@ -191,6 +199,23 @@ def test_sigkill_then_resume_equals_the_uninterrupted_run(tmp_path: Path) -> Non
     was = np.asarray(kept["status"].values) != 0  # type: ignore[attr-defined]
     assert np.array_equal(np.asarray(kept["seconds"].values)[was],  # type: ignore[attr-defined]
                           np.asarray(after["seconds"].values)[was])  # type: ignore[attr-defined]
+
+
+def test_ctrl_c_stops_says_how_far_and_resumes(tmp_path: Path) -> None:
+    from podsim.sweep.store import open_store
+
+    folder = tmp_path / "stopped"
+    proc, _done = _started(_spec(tmp_path, points=48, block=2), folder, 4)
+    os.kill(proc.pid, signal.SIGINT)  # Ctrl-C reaches the command (its workers ignore it)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted" in err and "resume with: podsim sweep resume" in out + err
+    assert "Traceback" not in err
+    status = open_store(folder).status()
+    assert 0 < status.pending < 48 and status.runs[-1]["outcome"] == "interrupted"
+    resumed = podsim("sweep", "resume", str(folder))  # the lock was released
+    assert resumed.returncode == 0, resumed.stderr
+    assert open_store(folder).status().pending == 0
 
 
 def test_bad_spec_names_the_entry_and_leaves_nothing(tmp_path: Path) -> None:

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from podsim.cli import common
+from podsim.core.errors import ArgumentError
 
 if TYPE_CHECKING:
     from podsim.core.progress import Progress
@@ -72,6 +73,23 @@ def progress_bar() -> Iterator[Callable[[Progress], None]]:
     yield line
 
 
+@contextmanager
+def _interruptible(folder: str) -> Iterator[None]:
+    """Ctrl-C stops the sweep (what was written stays): say how far it got and how to go on,
+    exit 130 as an interrupted command does."""
+    try:
+        yield
+    except KeyboardInterrupt:
+        from podsim.sweep.jobs import sweep_status
+
+        common.err().print("interrupted", style="bold red")
+        try:
+            _print_status(sweep_status(folder), folder)
+        except ArgumentError:  # interrupted before the store was created
+            pass
+        raise typer.Exit(130) from None
+
+
 def _executor(dask: bool, scheduler: str | None) -> str:
     return "dask" if dask or scheduler is not None else "local"
 
@@ -100,7 +118,7 @@ def run_cmd(
     report (report.html, report.md, figures, the best designs as files)."""
     from podsim.sweep.jobs import run_sweep
 
-    with common.options_named(OPTIONS):
+    with common.options_named(OPTIONS), _interruptible(out):
         start = time.perf_counter()
         with progress_bar() as progress:
             status = run_sweep(spec, out, executor_kind=_executor(dask, scheduler),
@@ -119,7 +137,7 @@ def resume_cmd(
     """Measure what a stopped sweep has not: finished points are kept, never recomputed."""
     from podsim.sweep.jobs import resume_sweep
 
-    with common.options_named(OPTIONS):
+    with common.options_named(OPTIONS), _interruptible(directory):
         start = time.perf_counter()
         with progress_bar() as progress:
             status = resume_sweep(directory, executor_kind=_executor(dask, scheduler),

@@ -164,12 +164,13 @@ def _sections(summary: SweepSummary, ds: xr.Dataset, spec: SweepSpec) -> list[Se
                 for k, b in enumerate(summary.best, 1)]
         figs = []
         if len(spec.objectives) == 2:
-            o1, o2 = spec.objectives
-            figs.append(_figure("pareto", sf.pareto_figure(
-                np.asarray(ds[o1.measure].values), np.asarray(ds[o2.measure].values), best, ok,
-                labels=(o1.measure, o2.measure),
-                units=(unit_of(o1.measure, ds), unit_of(o2.measure, ds))),
-                "The two objectives of every measured point and the feasible Pareto front."))
+            from podsim.sweep.optimize import pareto_front
+            from podsim.sweep.summary import objective_matrix
+
+            front = pareto_front(objective_matrix(ds, spec), np.where(ok, -1.0, 1.0)[:, None])
+            figs.append(_pareto(ds, spec, [int(i) for i in front], ok,
+                                "The two objectives of every measured point and the feasible "
+                                "Pareto front (the designs written are spread along it)."))
         out.append(Section("Best designs", ["Ranked by the objective (one), the feasible "
                                             "Pareto front (two), or by the smallest margin "
                                             "(none). Each is written as a design file that "
@@ -217,6 +218,18 @@ def _sections(summary: SweepSummary, ds: xr.Dataset, spec: SweepSpec) -> list[Se
                                    [[e, f"{n:,}"] for e, n in summary.errors.items()],
                                    [False, True])]))
     return out
+
+
+def _pareto(ds: xr.Dataset, spec: SweepSpec, front: list[int], ok: np.ndarray, caption: str,
+            reference: tuple[float, ...] | None = None) -> SweepFigure:
+    from podsim.report.sweep_figures import pareto_figure
+
+    o1, o2 = spec.objectives
+    png = pareto_figure(np.asarray(ds[o1.measure].values), np.asarray(ds[o2.measure].values),
+                        front, ok, labels=(o1.measure, o2.measure),
+                        units=(unit_of(o1.measure, ds), unit_of(o2.measure, ds)),
+                        reference=None if reference is None else (reference[0], reference[1]))
+    return _figure("pareto", png, caption)
 
 
 def _index_table(rows: Sequence[Ranked], measures: Sequence[str]) -> xr.Dataset:
@@ -360,12 +373,11 @@ def write_optimize_report(folder: Path, spec: SweepSpec, rep: OptimizeReport,
             ds, columns, ok, highlight={f"chosen {i + 1}": p for i, p in enumerate(chosen[:3])}),
             "Every design the search measured."))
     if len(spec.objectives) == 2 and n:
-        o1, o2 = spec.objectives
-        figs.append(_figure("pareto", sf.pareto_figure(
-            np.asarray(ds[o1.measure].values), np.asarray(ds[o2.measure].values), chosen, ok,
-            labels=(o1.measure, o2.measure),
-            units=(unit_of(o1.measure, ds), unit_of(o2.measure, ds))),
-            "Both objectives of every design measured; the feasible front joined."))
+        base = rep.reference_objectives
+        figs.append(_pareto(ds, spec, chosen, ok, "Both objectives of every design measured; "
+                            "the feasible front joined; the base design marked.",
+                            reference=tuple(base[o.measure] for o in spec.objectives)
+                            if len(base) == 2 else None))
     rows = [[c.file, c.outcome or "not checked",
              "n/a" if c.check_margin is None else f"{c.check_margin:+.3f}",
              "n/a" if c.margin is None else f"{c.margin:+.3f}"] for c in rep.chosen]
