@@ -289,11 +289,16 @@ def run_case(
         spec.write(workdir)
         for cmd in spec.mesh_commands:
             run = run_utility(cmd, workdir, left())
+            if run.timed_out:
+                return failed(f"wall-time limit {timeout:g} s reached in {cmd[0]} (the mesh)")
             if not run.ok:
                 tail = run.log.read_text()[-400:].strip().splitlines()[-3:]
                 return failed(f"{cmd[0]} failed (rc {run.returncode}): {' | '.join(tail)}")
         spec.initialise(workdir, left())
     except Exception as exc:  # a case that cannot be set up is a failed case, with the reason
+        if time.monotonic() - start >= timeout:  # a set-up step ran out of the case's time
+            return failed(f"wall-time limit {timeout:g} s reached while setting the case up "
+                          f"({type(exc).__name__}: {exc})")
         return failed(f"case set-up failed: {type(exc).__name__}: {exc}")
 
     run = run_utility((spec.solver,), workdir, left())
