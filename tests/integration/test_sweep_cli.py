@@ -248,3 +248,23 @@ def test_optimize_writes_a_design_and_judges_it(tmp_path: Path) -> None:
     ok = (ev["status"].values == 1) & (ev["feasible"].values == 1.0)
     assert chosen["objectives"]["compressor_power"] == ev["compressor_power"].values[ok].min()
     assert (tmp_path / "opt" / "report.html").is_file()
+
+
+def test_a_saltelli_sweep_reports_sobol_indices(tmp_path: Path) -> None:
+    """The sweep's own Saltelli sample through to its indices and report (the estimator is
+    validated against Ishigami's closed form in test_sobol_ishigami.py): here the compressor
+    power of v1's cushions depends on the inlet, which sets the supply pressure, far more
+    than on the EDS share over these ranges."""
+    spec = tmp_path / "saltelli.toml"
+    spec.write_text(SPEC.format(points=32, block=16)
+                    .replace('method = "lhs"', 'method = "saltelli"')
+                    .replace("high = 0.6", "high = 0.4"))
+    done = podsim("sweep", "run", str(spec), "--out", str(tmp_path / "s"))
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((tmp_path / "s" / "summary.json").read_text())
+    assert summary["total"] == 32 * 4 and summary["sensitivity_method"].startswith("Sobol'")
+    rows = {(r["measure"], r["parameter"]): r for r in summary["sensitivity"]}
+    inlet = rows[("compressor_power", "inlet_diameter")]
+    share = rows[("compressor_power", "magnets_eds_share")]
+    assert inlet["total"] > share["total"] and inlet["total"] > 0.5
+    assert list((tmp_path / "s" / "figures").glob("surface-*.png"))

@@ -204,8 +204,9 @@ def _sections(summary: SweepSummary, ds: xr.Dataset, spec: SweepSpec) -> list[Se
                               *[o.measure for o in spec.objectives]) if m in measured][:3]:
             rows_z = [r for r in summary.sensitivity if r.measure == z]
             pair = [r.parameter for r in rows_z[:2]] if len(rows_z) >= 2 else ranges[:2]
-            figs.append(_figure(f"surface-{z}", sf.response_surface(ds, pair[0], pair[1], z,
-                                                                   ok),
+            keep = _distinct(ds, pair[0], pair[1])
+            figs.append(_figure(f"surface-{z}", sf.response_surface(
+                ds.isel(point=keep), pair[0], pair[1], z, ok[keep]),
                                 f"{z} over {pair[0]} and {pair[1]} (the other parameters "
                                 "vary too: each sample is one point)."))
         out.append(Section("Response surfaces", [], [], figs))
@@ -218,6 +219,14 @@ def _sections(summary: SweepSummary, ds: xr.Dataset, spec: SweepSpec) -> list[Se
                                    [[e, f"{n:,}"] for e, n in summary.errors.items()],
                                    [False, True])]))
     return out
+
+
+def _distinct(ds: xr.Dataset, x: str, y: str) -> np.ndarray:
+    """The points with the first of each (x, y) pair: a Saltelli sample repeats its pairs
+    (its rows share columns), and a surface over x and y takes each pair once."""
+    pairs = np.column_stack([np.asarray(ds[x].values), np.asarray(ds[y].values)])
+    _, first = np.unique(pairs, axis=0, return_index=True)
+    return np.sort(first)
 
 
 def _pareto(ds: xr.Dataset, spec: SweepSpec, front: list[int], ok: np.ndarray, caption: str,
