@@ -72,8 +72,8 @@ class OptimizeReport(Result):
     reference_margin: float | None = field(metadata=note("its smallest relative margin"))
     reference_objectives: dict[str, float] = field(metadata=note("the base design's "
                                                                  "objectives"))
-    history: list[float] = field(metadata=note("best feasible objective per generation "
-                                               "(as minimised)"))
+    history: list[float] = field(metadata=note("the first objective's best feasible value "
+                                               "after each generation"))
 
 
 def _problem_inputs(spec: SweepSpec) -> tuple[np.ndarray, np.ndarray]:
@@ -227,7 +227,8 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
     settings = ", ".join(f"{k} {v}" for k, v in result.settings.items())
     rep = OptimizeReport(spec.name, spec.design.name, f"{result.algorithm}: {settings}",
                          len(ev.values), failed, feasible, chosen, ref_outcome, ref_margin,
-                         ref_obj, [float(h) for h in result.best_by_generation[:, 0]])
+                         ref_obj, [(-1.0 if spec.objectives[0].sense == "max" else 1.0)
+                                   * float(h) for h in result.best_by_generation[:, 0]])
     from podsim.sweep.page import write_optimize_report
 
     write_optimize_report(folder, spec, rep, ev)

@@ -372,7 +372,7 @@ def write_optimize_report(folder: Path, spec: SweepSpec, rep: OptimizeReport,
     if rep.history:
         o = spec.objectives[0]
         figs.append(_figure("convergence", sf.convergence_figure(
-            {f"{o.sense} {o.measure}": [(-h if o.sense == "max" else h) for h in rep.history]}),
+            {f"{o.sense} {o.measure}": rep.history}),
             "The best feasible objective after each generation."))
     chosen = [c.point for c in rep.chosen]
     columns = [p.name for p in spec.parameters][:MAX_AXES] + [
