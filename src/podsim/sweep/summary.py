@@ -197,8 +197,9 @@ def sensitivity(ds: xr.Dataset, spec: SweepSpec) -> tuple[list[Ranked], str]:
         method = f"none: {skipped[0]}"
     lost = max(dropped.values(), default=0)
     if lost:
-        unit = "Saltelli groups" if spec.method == "saltelli" else "points"
-        method += f"; up to {lost} {unit} with a failed point left out of each measure's"
+        method += (f"; up to {lost} Saltelli groups with a failed point left out"
+                   if spec.method == "saltelli" else
+                   f"; up to {lost} points without a value (failed) left out")
     return out, method
 
 
