@@ -140,3 +140,14 @@ def test_spec_file_design_relative_to_the_file(tmp_path: Any) -> None:
     assert len(s.digest()) == 64
     with pytest.raises(ArgumentError, match="SPEC"):
         load_spec(tmp_path / "missing.toml")
+
+
+def test_the_example_specs_are_valid() -> None:
+    from pathlib import Path
+
+    folder = Path(__file__).parents[2] / "examples" / "sweeps"
+    specs = sorted(folder.glob("*.toml"))
+    assert specs
+    for path in specs:
+        s = load_spec(path)
+        assert sample(s).shape[0] >= s.points, path.name
