@@ -252,13 +252,27 @@ def test_optimize_writes_a_design_and_judges_it(tmp_path: Path) -> None:
 
 def test_a_saltelli_sweep_reports_sobol_indices(tmp_path: Path) -> None:
     """The sweep's own Saltelli sample through to its indices and report (the estimator is
-    validated against Ishigami's closed form in test_sobol_ishigami.py): here the compressor
-    power of v1's cushions depends on the inlet, which sets the supply pressure, far more
-    than on the EDS share over these ranges."""
+    validated against Ishigami's closed form in test_sobol_ishigami.py). The ranking is
+    checked against a second method, a 3 x 3 grid of the same point function: on v1 the EDS
+    share moves the compressor power (it sets the cushions' load, so their pressure and
+    flow) by 44 % of its mean across its range, the inlet by at most 23 %; variance goes as
+    the square of the swing, so the share must come first and carry most of it. N = 32 leaves the indices a +-0.3 scatter: only the
+    ranking and 'most' (> 0.5) are asserted."""
+    import tomllib
+
+    from podsim.sweep.evaluate import evaluate_point
+
+    text = (SPEC.format(points=32, block=16).replace('method = "lhs"', 'method = "saltelli"')
+            .replace("high = 0.6", "high = 0.4"))
+    grid = ps.sweep_spec(tomllib.loads(text))
+    power = np.array([[float(evaluate_point(grid, [d, s])["compressor_power"])
+                       for s in (0.15, 0.275, 0.4)] for d in (0.055, 0.09, 0.13)])
+    by_inlet = np.ptp(power, axis=0).max() / power.mean()
+    by_share = np.ptp(power, axis=1).min() / power.mean()
+    assert by_share > 1.5 * by_inlet, (by_share, by_inlet)
+
     spec = tmp_path / "saltelli.toml"
-    spec.write_text(SPEC.format(points=32, block=16)
-                    .replace('method = "lhs"', 'method = "saltelli"')
-                    .replace("high = 0.6", "high = 0.4"))
+    spec.write_text(text)
     done = podsim("sweep", "run", str(spec), "--out", str(tmp_path / "s"))
     assert done.returncode == 0, done.stderr
     summary = json.loads((tmp_path / "s" / "summary.json").read_text())
@@ -266,5 +280,5 @@ def test_a_saltelli_sweep_reports_sobol_indices(tmp_path: Path) -> None:
     rows = {(r["measure"], r["parameter"]): r for r in summary["sensitivity"]}
     inlet = rows[("compressor_power", "inlet_diameter")]
     share = rows[("compressor_power", "magnets_eds_share")]
-    assert inlet["total"] > share["total"] and inlet["total"] > 0.5
+    assert share["total"] > inlet["total"] and share["total"] > 0.5
     assert list((tmp_path / "s" / "figures").glob("surface-*.png"))
