@@ -122,6 +122,9 @@ def test_best_designs_are_files_that_load_and_are_feasible(uninterrupted: Path) 
         assert design.cushions.pad.inlet_diameter == pytest.approx(  # type: ignore[union-attr]
             float(ds["inlet_diameter"].values[b["point"]]), rel=1e-15)  # type: ignore[attr-defined]
         assert float(ds["feasible"].values[b["point"]]) == 1.0  # type: ignore[attr-defined]
+        assert f"point {b['point']} of the sweep 'cli-test'" in design.description
+        assert "notes are industrial-pod-v1's" in design.description
+        assert "Sweep 'cli-test'" in design.notes["cushions.pad.inlet_diameter"]
 
 
 def test_status_and_report_again(uninterrupted: Path) -> None:

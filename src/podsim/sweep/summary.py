@@ -235,7 +235,9 @@ def summarize(ds: xr.Dataset, spec: SweepSpec) -> SweepSummary:
 
 def point_design(spec: SweepSpec, x: Any, point: int) -> Design | Intent:
     """The design (or intent) of a point, with notes saying where its changed values came
-    from (the sweep and the point)."""
+    from (the sweep and the point). The notes of the values it keeps are the base's: one
+    that quotes a sized quantity (a supply pressure, say) quotes the base's, and the
+    description says so."""
     from podsim.design.io import from_dict
     from podsim.design.tree import to_dict
     from podsim.sweep.evaluate import point_inputs
@@ -251,7 +253,9 @@ def point_design(spec: SweepSpec, x: Any, point: int) -> Design | Intent:
     data["name"] = f"{spec.design.name}-{spec.name}-{point}"
     data["description"] = (f"{spec.design.name} as point {point} of the sweep '{spec.name}' "
                            f"changed it (maneuver: {maneuver.profile}, "
-                           f"{maneuver.mean_accel / 9.80665:.3g} g mean)")
+                           f"{maneuver.mean_accel / 9.80665:.3g} g mean); its other values "
+                           f"and their notes are {spec.design.name}'s, and a note that quotes "
+                           f"a sized value quotes {spec.design.name}'s")
     return from_dict(data, f"sweep point {point}")
 
 
