@@ -259,8 +259,9 @@ def test_a_saltelli_sweep_reports_sobol_indices(tmp_path: Path) -> None:
     checked against a second method, a 3 x 3 grid of the same point function: on v1 the EDS
     share moves the compressor power (it sets the cushions' load, so their pressure and
     flow) by 44 % of its mean across its range, the inlet by at most 23 %; variance goes as
-    the square of the swing, so the share must come first and carry most of it. N = 32 leaves the indices a +-0.3 scatter: only the
-    ranking and 'most' (> 0.5) are asserted."""
+    the square of the swing, so the share must come first and carry most of it. N = 32
+    leaves the indices a wide scatter (the share's total index came out 1.01, above its
+    bound of 1), so only the ranking and 'most' (> 0.5) are asserted."""
     import tomllib
 
     from podsim.sweep.evaluate import evaluate_point
