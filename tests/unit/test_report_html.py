@@ -13,6 +13,7 @@ import re
 from html.parser import HTMLParser
 
 import pytest
+from htmlpage import assert_self_contained
 
 from podsim.analysis.claims import Claim
 from podsim.analysis.modal import modes
@@ -131,17 +132,7 @@ def section_text(text: str, sid: str) -> str:
 
 
 def test_self_contained_no_outside_reference(page: str) -> None:
-    assert "http://" not in page and "https://" not in page
-    assert "<script" not in page.lower() and "<link" not in page.lower()
-    assert "@import" not in page and "url(" not in page
-    tags = parse(page).tags
-    for tag, attrs in tags:
-        if "src" in attrs:
-            assert tag == "img" and str(attrs["src"]).startswith("data:image/png;base64,")
-        if "href" in attrs:
-            assert str(attrs["href"]).startswith("#"), attrs["href"]
-    ids = {a["id"] for _, a in tags if a.get("id")}
-    assert {str(a["href"])[1:] for _, a in tags if a.get("href")} <= ids  # anchors resolve
+    assert_self_contained(page, parse(page).tags)
 
 
 def test_every_figure_embedded_in_order_with_size_and_caption(page: str,

@@ -8,6 +8,7 @@ import re
 from html.parser import HTMLParser
 
 import pytest
+from htmlpage import assert_self_contained
 
 from podsim.core.errors import ArgumentError
 from podsim.report.figures import new_figure, png
@@ -86,18 +87,7 @@ def parse(text: str) -> _Collect:
 
 
 def test_self_contained_no_outside_reference(page: str) -> None:
-    assert "http://" not in page and "https://" not in page
-    assert "<script" not in page.lower() and "<link" not in page.lower()
-    assert "@import" not in page and "url(" not in page
-    tags = parse(page).tags
-    for tag, attrs in tags:
-        if "src" in attrs:
-            assert tag == "img" and str(attrs["src"]).startswith("data:image/png;base64,")
-        if "href" in attrs:
-            assert str(attrs["href"]).startswith("#"), attrs["href"]
-    ids = [a["id"] for _, a in tags if a.get("id")]
-    assert len(ids) == len(set(ids))  # two sections with one heading get two ids
-    assert {str(a["href"])[1:] for _, a in tags if a.get("href")} <= set(ids)
+    assert_self_contained(page, parse(page).tags)  # two sections with one heading get two ids
 
 
 def test_answer_comes_first_then_contents_and_evidence(page: str) -> None:
