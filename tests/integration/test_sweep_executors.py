@@ -46,6 +46,20 @@ def test_dask_local_and_plain_loop_are_bit_identical(tmp_path: Path,
     assert dask.open  # a caller's executor stays open
 
 
+def test_a_second_cluster_beside_the_first_starts_quietly(tmp_path: Path,
+                                                         dask: DaskExecutor) -> None:
+    """Two sweeps at once: the scheduler's HTTP server took port 8787 even without a
+    dashboard, so the second cluster warned of a port clash (an error under this suite's
+    warning filter). Each now takes a free loopback port."""
+    X = _sample(4, seed=3)
+    assert dask.open
+    with DaskExecutor(workers=1) as second:
+        store = create_store(tmp_path / "second", X, LAYOUT, {"method": "random"}, block=2)
+        status = run(store, sweep_points.physics, second)
+    assert status.done == 4
+    assert_points_equal(store, reference(X), np.arange(4))
+
+
 def _faulty_sample() -> np.ndarray:
     X = _sample(16, seed=5)
     X[5, 0], X[10, 0] = 0.5, 0.25  # 5 raises, 10 kills its worker

@@ -23,6 +23,7 @@ point (...)"). Every other point is computed normally.
 
 from __future__ import annotations
 
+import abc
 import math
 import os
 import signal
@@ -120,11 +121,12 @@ def _check_workers(workers: object) -> int:
     return workers
 
 
-class Executor(Generic[K]):
+class Executor(abc.ABC, Generic[K]):
     """What both executors share: a context manager that starts and stops the workers, and
     :meth:`map_blocks`, which keeps blocks in flight and isolates a worker's death.
 
-    Subclasses provide ``_start``, ``_stop``, ``_submit``, ``_wait`` and ``_outcome``."""
+    Subclasses provide the abstract ``_start``, ``_stop``, ``_submit``, ``_wait`` and
+    ``_outcome``."""
 
     name = ""
 
@@ -133,23 +135,26 @@ class Executor(Generic[K]):
         self.open = False
 
     # What each executor provides.
+    @abc.abstractmethod
     def _start(self) -> None:
-        raise NotImplementedError
+        """Start the workers."""
 
+    @abc.abstractmethod
     def _stop(self, abort: bool) -> None:
-        raise NotImplementedError
+        """Stop the workers; ``abort``: without waiting for the blocks in flight."""
 
+    @abc.abstractmethod
     def _submit(self, func: PointFunction, X: np.ndarray) -> Any:
-        raise NotImplementedError
+        """A future of ``func`` run on the block ``X`` in a worker."""
 
+    @abc.abstractmethod
     def _wait(self, futures: list[Any]) -> list[Any]:
         """The futures of ``futures`` that are done (at least one)."""
-        raise NotImplementedError
 
+    @abc.abstractmethod
     def _outcome(self, future: Any) -> tuple[list[PointResult] | None, BaseException | None]:
         """(results, None), or (None, why) when a worker died running it; other errors
         raise."""
-        raise NotImplementedError
 
     def _after_death(self) -> None:
         """Make the executor usable again after a worker died."""
@@ -357,9 +362,14 @@ class DaskExecutor(Executor[K]):
             return
         # The scheduler runs in this process and reads its config when it starts.
         with dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES}):
+            # The scheduler's HTTP server (health, metrics) starts even without a
+            # dashboard, on port 8787 unless told: a free loopback port lets two sweeps
+            # (or a sweep beside another cluster) start without a port clash.
             self._cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
                                          processes=True, host="127.0.0.1",
-                                         dashboard_address=None)
+                                         dashboard_address=None,
+                                         scheduler_kwargs={"dashboard": False,
+                                                           "dashboard_address": "127.0.0.1:0"})
         try:
             self._client = Client(self._cluster)
         except BaseException:
