@@ -185,13 +185,11 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
         value, or a bad effort.
     """
     from podsim.core.files import check_folder
-    from podsim.sweep.optimize import OptimizeProblem, optimize
+    from podsim.sweep.optimize import MIN_POPULATION, OptimizeProblem, optimize
 
     if len(spec.objectives) not in (1, 2):
         raise ArgumentError(Problem("objective", len(spec.objectives), "an optimisation "
                                     "needs one objective (or two for a Pareto front)"))
-    from podsim.sweep.optimize import MIN_POPULATION
-
     for name, value, least in (("generations", generations, 1),
                                ("population", population, MIN_POPULATION)):
         if isinstance(value, bool) or not isinstance(value, int) or value < least:
@@ -218,9 +216,8 @@ def optimize_design(spec: SweepSpec, out: str | os.PathLike[str], *,
         chosen, ref_outcome, ref_margin = _checked(spec, chosen, folder, jobs, progress)
     ref_obj: dict[str, float] = {}
     at_start = [i for i, x in enumerate(ev.X) if np.array_equal(x, start)]
-    if at_start and ev.values[at_start[0]] is not None:
-        first = ev.values[at_start[0]]
-        assert first is not None
+    first = ev.values[at_start[0]] if at_start else None
+    if first is not None:
         ref_obj = {o.measure: float(first[o.measure]) for o in spec.objectives}
     failed = sum(v is None for v in ev.values)
     feasible = sum(v is not None and float(v.get("feasible", 1.0)) == 1.0 for v in ev.values)
